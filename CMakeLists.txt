@@ -1,0 +1,73 @@
+# mobrender — offline path tracer for Minecraft Bedrock entities.
+# One static library per module; the link graph enforces DESIGN.md's one-way
+# dependencies: core <- molang <- scene <- anim <- raytrace <- mobrender.
+# Each library exposes only its own folder as include directory, so a module
+# cannot even name a header of a module above it.
+cmake_minimum_required(VERSION 3.20)
+project(mobrender VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MR_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(MR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(MR_WARN -Wall -Wextra -Wshadow)
+if(MR_WERROR)
+  list(APPEND MR_WARN -Werror)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+if(MR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(CGLM REQUIRED IMPORTED_TARGET cglm)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# OpenImageIO's CMake config references a missing path on Debian 12: use pkg-config.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(embree 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# mr_add_module(NAME DIR DEPS...) — a static library of every source in DIR.
+function(mr_add_module name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.c ${dir}/*.cpp)
+  if(NOT srcs) # a module still being written: headers only
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${dir})
+    target_link_libraries(${name} INTERFACE ${ARGN})
+    return()
+  endif()
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${dir})
+  target_compile_options(${name} PRIVATE ${MR_WARN})
+  target_link_libraries(${name} PUBLIC ${ARGN})
+endfunction()
+
+mr_add_module(mr_core     ${CMAKE_SOURCE_DIR}/src/core)
+mr_add_module(mr_molang   ${CMAKE_SOURCE_DIR}/src/molang   mr_core m)
+mr_add_module(mr_scene    ${CMAKE_SOURCE_DIR}/src/scene    mr_molang PkgConfig::CJSON PkgConfig::STB PkgConfig::CGLM)
+mr_add_module(mr_anim     ${CMAKE_SOURCE_DIR}/src/anim     mr_scene PkgConfig::CGLM)
+mr_add_module(mr_raytrace ${CMAKE_SOURCE_DIR}/src/raytrace mr_anim embree PkgConfig::OIIO Threads::Threads)
+
+file(GLOB MR_CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
+add_executable(mobrender ${MR_CLI_SRCS})
+target_compile_options(mobrender PRIVATE ${MR_WARN})
+target_compile_definitions(mobrender PRIVATE MR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mobrender PRIVATE mr_raytrace)
+set_target_properties(mobrender PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+enable_testing()
+add_subdirectory(tests)

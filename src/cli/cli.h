@@ -1,0 +1,59 @@
+/* cli — the `mobrender` command-line front end: argument parsing, command dispatch,
+ * and the only place that prints diagnostics or exits. Library modules never do either. */
+#ifndef MR_CLI_H
+#define MR_CLI_H
+
+#include <stdbool.h>
+#include <stdio.h>
+
+#include "diag.h"
+
+/* Documented exit codes (docs/cli.md). */
+enum {
+  MR_EXIT_OK = 0,        /* success */
+  MR_EXIT_FAIL = 1,      /* the job ran but failed, e.g. a diff over threshold */
+  MR_EXIT_USAGE = 2,     /* bad command line */
+  MR_EXIT_INPUT = 3,     /* bad input: unreadable/malformed file, impossible settings */
+  MR_EXIT_INTERNAL = 4   /* internal or resource error (out of memory, Embree failure, I/O) */
+};
+
+/* Options shared by every command, parsed before the command's own. */
+typedef struct cli_ctx {
+  const char *argv0;
+  bool strict;     /* --strict: warnings become errors */
+  bool quiet;      /* --quiet: only errors */
+  bool color;      /* colour codes on stderr (only when stderr is a terminal; NO_COLOR disables) */
+  int verbose;
+  mr_diags diags;  /* the run's sink; cli_report prints it */
+} cli_ctx;
+
+/* A command: parses argv (argv[0] is the command name) with getopt_long and returns an
+ * MR_EXIT_* code. Each lives in src/cli/cmd_<name>.c. */
+typedef int (*cli_command_fn)(cli_ctx *ctx, int argc, char **argv);
+
+int cmd_render(cli_ctx *ctx, int argc, char **argv);
+int cmd_turntable(cli_ctx *ctx, int argc, char **argv);
+int cmd_diff(cli_ctx *ctx, int argc, char **argv);
+int cmd_info(cli_ctx *ctx, int argc, char **argv);
+int cmd_eval(cli_ctx *ctx, int argc, char **argv);
+int cmd_pose(cli_ctx *ctx, int argc, char **argv);
+int cmd_export(cli_ctx *ctx, int argc, char **argv);
+
+/* Prints every diagnostic in ctx->diags (file:line:col: level: message, the source line
+ * and a caret when known), then clears the sink. Returns the number of errors printed. */
+int cli_report(cli_ctx *ctx);
+/* Prints the summary line "N warnings, N errors" when there were any. */
+void cli_summary(cli_ctx *ctx);
+/* A usage error: prints "mobrender CMD: message" and a pointer to --help; returns MR_EXIT_USAGE. */
+int cli_usage_error(cli_ctx *ctx, const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* Exit code for a run whose diagnostics hold errors: MR_EXIT_INPUT, else MR_EXIT_OK. */
+int cli_exit_for_diags(const cli_ctx *ctx);
+
+/* Pack-stack options shared by info/pose/turntable/render: --pack DIR (repeatable). */
+#define CLI_MAX_PACKS 64
+
+#endif
