@@ -1,0 +1,120 @@
+/* anim — per-frame evaluation of entities: scripts, controllers, animations, bone matrices
+ * (pose) and render-controller choices (appearance). Consumes src/scene/ data; produces a
+ * plain per-frame result that src/raytrace/ reads. Never touches Embree or images.
+ * No NaN or infinity leaves this module. */
+#ifndef MR_ANIM_H
+#define MR_ANIM_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "arena.h"
+#include "diag.h"
+#include "pack.h"
+#include "scenefile.h"
+
+/* ---- the per-frame result ------------------------------------------------------------- */
+
+/* One bone of one layer. Matrices are column-major 4×4 (cglm mat4 layout), in B space
+ * (§3.5: right-handed, x_B = −x_raw), model units (1/16 block), relative to the entity
+ * origin (feet), model scale included. */
+typedef struct anim_bone {
+  float local_rotation[3];   /* accumulated channel values, raw convention, degrees */
+  float local_position[3];   /* raw convention, model units */
+  float local_scale[3];
+  float world[16];           /* F_b of §3.8 times the model scale */
+  bool visible;              /* part_visibility (own cubes only) and not neverRender */
+  int material;              /* index into anim_layer.materials */
+} anim_bone;
+
+/* Material classes (§9) the renderer distinguishes. ORDER ANIM_MATERIAL. */
+typedef enum anim_material_kind {
+  ANIM_MAT_OPAQUE = 0,       /* entity: culled, alpha ignored */
+  ANIM_MAT_OPAQUE_NOCULL,
+  ANIM_MAT_ALPHATEST,        /* cut-out a < 0.5, no culling */
+  ANIM_MAT_ALPHABLEND,       /* translucent */
+  ANIM_MAT_EMISSIVE,         /* alpha = glow mask, opaque */
+  ANIM_MAT_EMISSIVE_ALPHA,   /* alpha = glow mask, a == 0 discarded */
+  ANIM_MAT_CHANGE_COLOR,     /* alpha = tint mask by color */
+  ANIM_MAT_ALPHATEST_CHANGE_COLOR,
+  ANIM_MAT_MULTITEXTURE,     /* slot 1 over slot 0 by slot-1 alpha */
+  ANIM_MAT_ADDITIVE,         /* beams, charged overlays */
+  ANIM_MAT_KINDS
+} anim_material_kind;
+
+typedef struct anim_material {
+  const char *name;          /* material name from the client entity, e.g. "pig" */
+  anim_material_kind kind;
+  bool cull_back;
+} anim_material;
+
+/* One render-controller layer whose condition held this frame (§2 step 5). */
+typedef struct anim_layer {
+  const scn_render_controller *rc;
+  const geo_model *geometry;        /* NULL = the layer draws nothing */
+  const scn_texture *textures[4];   /* slots in order */
+  int n_textures;
+  anim_material *materials;
+  int n_materials;
+  anim_bone *bones;                 /* geometry->n_bones entries */
+  float color[4];                   /* tint, default 1,1,1,1 */
+  float overlay[4];                 /* overlay (incl. hurt / fire when set), default 0,0,0,0 */
+  float uv_offset[2], uv_scale[2];  /* uv_anim (normalised UV), default 0,0 / 1,1 */
+  bool ignore_lighting;
+  float light_multiplier;           /* default 1 */
+} anim_layer;
+
+/* The controller states, for reports (`mobrender pose`). */
+typedef struct anim_controller_report {
+  const char *controller;           /* identifier */
+  const char *state;                /* current state name */
+  float state_time;
+  float blend;                      /* 1 = no crossfade in progress */
+} anim_controller_report;
+
+typedef struct anim_frame {
+  int frame;
+  float time;                       /* seconds since spawn */
+  float entity_to_world[16];        /* column-major: placement (position, yaw) in blocks, incl. ÷16 */
+  anim_layer *layers;
+  int n_layers;
+  anim_controller_report *controllers;
+  int n_controllers;
+  uint32_t warnings;                /* non-finite values replaced, unknown queries, … this frame */
+} anim_frame;
+
+/* ---- the instance --------------------------------------------------------------------- */
+
+/* What the caller chooses for an instance: the scene file's entity record (defaults from
+ * scn_scene_defaults), frames per second of the sequence. */
+typedef struct anim_options {
+  const scn_scene_entity *placement; /* may be NULL: origin, yaw 0, no overrides */
+  float fps;                         /* simulation step = 1/fps; default 20 */
+} anim_options;
+
+typedef struct anim_instance anim_instance;
+
+/* Creates the runtime state of one entity. Returns NULL after pushing errors. */
+anim_instance *anim_instance_create(const scn_pack *pack, const scn_entity *entity,
+                                    const anim_options *opts, mr_diags *diags);
+void anim_instance_destroy(anim_instance *inst);
+
+/* Evaluates frame `frame` (time = frame / fps). Simulates forward from the last evaluated
+ * frame (or from 0 — with a cached checkpoint — when asked for an earlier one), so frame N
+ * alone is bit-identical to frame N of a sequence. The result lives in `frame_arena` until
+ * it is reset. Returns false only on out-of-memory. */
+bool anim_instance_frame(anim_instance *inst, int frame, mr_arena *frame_arena, anim_frame *out,
+                         mr_diags *diags);
+
+/* Posed bounds of a frame in world blocks (all visible cubes of all layers); false if empty. */
+bool anim_frame_bounds(const anim_frame *f, float min[3], float max[3]);
+
+/* Diagnostic codes of this module (4xxx). */
+enum {
+  ANIM_W_NONFINITE = 4001,   /* a channel value was NaN/inf: rest value used */
+  ANIM_W_MISSING_ANIM = 4002,
+  ANIM_W_MOLANG = 4003,      /* runtime Molang events (unknown query, unset variable, …) */
+  ANIM_E_NO_GEOMETRY = 4004
+};
+
+#endif

@@ -1,0 +1,56 @@
+/* pack — a stack of resource packs loaded into immutable, validated data (§1).
+ * Owns: file discovery (recursive, by folder, never by suffix), the identifier index with
+ * later-pack-wins overriding, min_engine_version selection, path confinement to the pack
+ * roots, and the lifetime of everything loaded (one arena + one Molang symtab per stack). */
+#ifndef MR_PACK_H
+#define MR_PACK_H
+
+#include <stdbool.h>
+
+#include "animation.h"
+#include "diag.h"
+#include "entity.h"
+#include "geometry.h"
+#include "molang.h"
+#include "render_controller.h"
+#include "texture.h"
+
+typedef struct scn_pack scn_pack;
+
+/* Opens and loads every pack in order (later packs override earlier ones by identifier).
+ * Loads client entities, attachables, geometry (inheritance resolved), animations,
+ * controllers and render controllers, compiles all Molang, resolves every entity's
+ * references. Texture pixels are decoded on demand by scn_pack_load_textures. Returns NULL
+ * only when nothing could be opened; problems in files are diagnostics (errors skip the
+ * offending object, never the whole stack). */
+scn_pack *scn_pack_open(const char *const *dirs, int n_dirs, mr_diags *diags);
+void scn_pack_close(scn_pack *p);
+
+mol_symtab *scn_pack_symtab(const scn_pack *p);
+/* Engine version of the top pack's manifest (header.min_engine_version), or {0,0,0}. */
+void scn_pack_engine_version(const scn_pack *p, int out[3]);
+
+/* Lookups by identifier (case-insensitive). NULL when absent. */
+const scn_entity *scn_pack_entity(const scn_pack *p, const char *identifier);
+const geo_model *scn_pack_geometry(const scn_pack *p, const char *identifier);
+const scn_animation *scn_pack_animation(const scn_pack *p, const char *identifier);
+const scn_controller *scn_pack_controller(const scn_pack *p, const char *identifier);
+const scn_render_controller *scn_pack_render_controller(const scn_pack *p, const char *identifier);
+
+/* Enumeration, sorted by identifier. */
+int scn_pack_entity_count(const scn_pack *p);
+const scn_entity *scn_pack_entity_at(const scn_pack *p, int i);
+int scn_pack_geometry_count(const scn_pack *p);
+const geo_model *scn_pack_geometry_at(const scn_pack *p, int i);
+int scn_pack_animation_count(const scn_pack *p);
+int scn_pack_controller_count(const scn_pack *p);
+int scn_pack_render_controller_count(const scn_pack *p);
+
+/* Decodes the pixels of every texture the entity refers to (once; later calls are free).
+ * Missing or broken files become placeholders with a warning. Returns the number of
+ * placeholders. Not thread-safe with itself; call before rendering starts. */
+int scn_pack_load_textures(scn_pack *p, const scn_entity *e, mr_diags *diags);
+
+/* Diagnostic codes of this module (3xxx) are listed in docs/diagnostics.md. */
+
+#endif
