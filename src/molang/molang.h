@@ -35,6 +35,10 @@ static inline mol_value mol_num(float x) {
   mol_value v = {MOL_NUM, x, NULL};
   return v;
 }
+static inline mol_value mol_str(const char *s) {
+  mol_value v = {MOL_STR, 0.0f, s};
+  return v;
+}
 
 /* ---- names ----------------------------------------------------------------------------- */
 
@@ -60,6 +64,7 @@ const char *mol_symtab_context_name(const mol_symtab *s, int id);
 /* Looks a name up without creating it: -1 when absent. */
 int mol_symtab_find_variable(const mol_symtab *s, const char *canonical);
 int mol_symtab_find_query(const mol_symtab *s, const char *canonical);
+int mol_symtab_find_context(const mol_symtab *s, const char *canonical);
 /* Interns a string (case kept); equal strings give the same pointer. */
 const char *mol_symtab_intern(mol_symtab *s, const char *str, size_t len);
 
@@ -90,6 +95,14 @@ mol_program *mol_compile(mol_symtab *syms, mr_arena *arena, const char *src, siz
 /* True (and *value set) when the program always yields the same number without side
  * effects: lets callers store constants (most keyframe values) as plain floats. */
 bool mol_program_constant(const mol_program *p, float *value);
+/* Like mol_program_constant, for any constant value: numbers and strings (resource names
+ * such as `texture.default` and string literals are constants too). */
+bool mol_program_constant_value(const mol_program *p, mol_value *value);
+/* temp.* names of a program: slot ids 0..count-1 (for mol_ctx.temp_init / on_write). */
+int mol_program_temp_count(const mol_program *p);
+const char *mol_program_temp_name(const mol_program *p, int id);
+/* Number of bytecode words (diagnostics, benchmarks). */
+int mol_program_size(const mol_program *p);
 /* The source text the program was compiled from (NUL-terminated copy). */
 const char *mol_program_source(const mol_program *p);
 /* True when the program assigns to any variable (statements), e.g. pre_animation scripts. */
@@ -105,6 +118,9 @@ typedef struct mol_vars {
 void mol_vars_init(mol_vars *v, const mol_symtab *s); /* all unset; sized to the symtab now */
 void mol_vars_fini(mol_vars *v);
 void mol_vars_clear(mol_vars *v);
+/* Grows the store to the symtab's current variable count, keeping values (new slots unset).
+ * Needed only when programs were compiled after mol_vars_init. Returns false on OOM. */
+bool mol_vars_resize(mol_vars *v, const mol_symtab *s);
 /* Copies every slot (same symtab). */
 void mol_vars_copy(mol_vars *dst, const mol_vars *src);
 
@@ -118,7 +134,9 @@ typedef struct mol_call {
 } mol_call;
 
 /* A query handler. Queries are a table of these indexed by query id; a NULL entry (or an id
- * past the table) is an unknown query: it reads 0.0 and is counted. */
+ * past the table) is an unknown query: it reads 0.0 and is counted. A handler may return a
+ * MOL_NULL value to say "not known for this entity": that too reads 0.0 and is counted as
+ * unknown_query, except on the left of `??`, which then takes its right side. */
 typedef mol_value (*mol_query_fn)(void *user, const mol_call *call);
 
 /* A named list of resource names for render controllers (`array.skins[i]`). */
@@ -136,7 +154,11 @@ typedef struct mol_stats {
   uint32_t budget_exceeded;    /* evaluation stopped by the instruction budget */
   uint32_t loop_capped;        /* loop() count above the cap */
   uint32_t bad_type;           /* e.g. arithmetic on a string */
+  uint32_t bad_reference;      /* `a->b` on a non-entity, an unknown or empty array */
 } mol_stats;
+
+/* Name spaces an assignment can write (mol_ctx.on_write). */
+enum { MOL_SPACE_VARIABLE = 0, MOL_SPACE_TEMP = 1, MOL_SPACE_CONTEXT = 2 };
 
 #define MOL_DEFAULT_BUDGET 1000000u  /* instructions per evaluation */
 
@@ -156,6 +178,13 @@ typedef struct mol_ctx {
   mol_stats stats;               /* accumulated over evaluations; the caller resets it */
   /* Optional: called for `a->b` when `a` is an entity. NULL → 0.0. */
   mol_value (*arrow)(void *user, mol_value entity, const char *canonical_name);
+  /* Optional: initial temp.* values of this evaluation, indexed by the program's temp ids
+   * (mol_program_temp_name); NULL → every temp starts unset. */
+  const mol_value *temp_init;
+  int n_temp_init;
+  /* Optional: told of every assignment (space MOL_SPACE_*, id in that space — the symtab's
+   * for variable/context, the program's for temp), including struct members copied. */
+  void (*on_write)(void *user, int space, int id, mol_value value);
 } mol_ctx;
 
 void mol_ctx_init(mol_ctx *c, const mol_symtab *s);
@@ -164,6 +193,10 @@ void mol_ctx_init(mol_ctx *c, const mol_symtab *s);
 mol_value mol_eval(const mol_program *p, mol_ctx *c);
 /* The numeric value (strings and entities read 0.0 and count as bad_type). */
 float mol_eval_num(const mol_program *p, mol_ctx *c);
+
+/* Pushes one warning per non-zero counter of `st` (MOL_W_*), located at `origin` (may be
+ * NULL) and naming the program's source. Returns the number of warnings pushed. */
+int mol_stats_report(const mol_stats *st, const mol_program *p, const mol_origin *origin, mr_diags *d);
 
 /* Diagnostic codes of this module (2xxx). */
 enum {
@@ -177,7 +210,9 @@ enum {
   MOL_W_UNSET_VARIABLE = 2102,
   MOL_W_DIV_ZERO = 2103,
   MOL_W_BUDGET = 2104,
-  MOL_W_LOOP_CAP = 2105
+  MOL_W_LOOP_CAP = 2105,
+  MOL_W_BAD_TYPE = 2106,
+  MOL_W_BAD_REFERENCE = 2107
 };
 
 #define MOL_MAX_LENGTH 65536

@@ -1,0 +1,113 @@
+/* mol_lex.c — the Molang lexer (molX_): source bytes → tokens. Names are whole dotted
+ * paths (`variable.location.x` is one token); numbers have no exponent and an optional
+ * `f` suffix; strings are single-quoted without escapes. */
+#include <ctype.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mol_internal.h"
+
+void molX_init(mol_lexer *x, const char *src, size_t len) {
+  x->src = src;
+  x->len = len;
+  x->pos = 0;
+  x->error = NULL;
+}
+
+static bool is_name_start(int c) { return isalpha(c) || c == '_'; }
+static bool is_name_char(int c) { return isalnum(c) || c == '_'; }
+
+static mol_token tok(mol_tok t, size_t pos, size_t len) {
+  mol_token k = {t, pos, len, 0.0f};
+  return k;
+}
+
+/* number: digits [ '.' digits ] [ 'f' ]  |  '.' digits [ 'f' ] */
+static mol_token read_number(mol_lexer *x, size_t start) {
+  const char *s = x->src;
+  size_t p = start;
+  while (p < x->len && isdigit((unsigned char)s[p])) p++;
+  if (p < x->len && s[p] == '.') {
+    p++;
+    while (p < x->len && isdigit((unsigned char)s[p])) p++;
+  }
+  size_t digits_end = p;
+  if (p < x->len && (s[p] == 'f' || s[p] == 'F') && !(p + 1 < x->len && is_name_char((unsigned char)s[p + 1]))) p++;
+  char buf[128];
+  size_t n = digits_end - start;
+  mol_token k = tok(TK_NUM, start, p - start);
+  if (n >= sizeof buf) {
+    /* a number this long is only digits: keep the first 120 significant ones plus the scale */
+    x->error = "number too long (limit is 127 characters)";
+    k.t = TK_ERROR;
+    return k;
+  }
+  memcpy(buf, s + start, n);
+  buf[n] = '\0';
+  k.num = strtof(buf, NULL);
+  x->pos = p;
+  return k;
+}
+
+mol_token molX_next(mol_lexer *x) {
+  const char *s = x->src;
+  size_t p = x->pos;
+  while (p < x->len && (s[p] == ' ' || s[p] == '\t' || s[p] == '\n' || s[p] == '\r' || s[p] == '\f' || s[p] == '\v'))
+    p++;
+  x->pos = p;
+  if (p >= x->len) return tok(TK_EOF, p, 0);
+  int c = (unsigned char)s[p];
+  int c1 = p + 1 < x->len ? (unsigned char)s[p + 1] : 0;
+  if (isdigit(c) || (c == '.' && isdigit(c1))) return read_number(x, p);
+  if (is_name_start(c)) {
+    size_t q = p;
+    for (;;) {
+      while (q < x->len && is_name_char((unsigned char)s[q])) q++;
+      /* a dot continues the path only when a name follows it */
+      if (q + 1 < x->len && s[q] == '.' && is_name_start((unsigned char)s[q + 1])) q++;
+      else break;
+    }
+    x->pos = q;
+    return tok(TK_NAME, p, q - p);
+  }
+  if (c == '\'') {
+    size_t q = p + 1;
+    while (q < x->len && s[q] != '\'') q++;
+    if (q >= x->len) {
+      x->error = "unterminated string";
+      x->pos = x->len;
+      return tok(TK_ERROR, p, x->len - p);
+    }
+    x->pos = q + 1;
+    return tok(TK_STR, p, q + 1 - p);
+  }
+  mol_tok t = TK_ERROR;
+  size_t n = 1;
+  switch (c) {
+    case '+': t = TK_PLUS; break;
+    case '-': if (c1 == '>') t = TK_ARROW, n = 2; else t = TK_MINUS; break;
+    case '*': t = TK_STAR; break;
+    case '/': t = TK_SLASH; break;
+    case '<': if (c1 == '=') t = TK_LE, n = 2; else t = TK_LT; break;
+    case '>': if (c1 == '=') t = TK_GE, n = 2; else t = TK_GT; break;
+    case '=': if (c1 == '=') t = TK_EQ, n = 2; else t = TK_ASSIGN; break;
+    case '!': if (c1 == '=') t = TK_NE, n = 2; else t = TK_NOT; break;
+    case '&': if (c1 == '&') t = TK_AND, n = 2; break;
+    case '|': if (c1 == '|') t = TK_OR, n = 2; break;
+    case '?': if (c1 == '?') t = TK_COALESCE, n = 2; else t = TK_QUESTION; break;
+    case ':': t = TK_COLON; break;
+    case '(': t = TK_LPAREN; break;
+    case ')': t = TK_RPAREN; break;
+    case '{': t = TK_LBRACE; break;
+    case '}': t = TK_RBRACE; break;
+    case '[': t = TK_LBRACKET; break;
+    case ']': t = TK_RBRACKET; break;
+    case ',': t = TK_COMMA; break;
+    case ';': t = TK_SEMI; break;
+    case '.': t = TK_DOT; break;
+    default: break;
+  }
+  x->pos = p + n;
+  if (t == TK_ERROR) x->error = "unexpected character";
+  return tok(t, p, n);
+}

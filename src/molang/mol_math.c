@@ -1,0 +1,174 @@
+/* mol_math.c — the `math.` library (molM_): the 61 functions of bedrock-format.md §7.3 with
+ * their documented semantics (degrees, sign(0) = -1, mod = fmodf, round = roundf, the thirty
+ * ease curves) and the stateless random generator (seed, call site, draw index). */
+#include <math.h>
+#include <string.h>
+
+#include "mol_internal.h"
+
+/* ORDER FN: the switch in molM_call and molM_random follows this table. */
+enum {
+  FN_ABS, FN_ACOS, FN_ASIN, FN_ATAN, FN_ATAN2, FN_CEIL, FN_CLAMP, FN_COS, FN_EXP, FN_FLOOR,
+  FN_HERMITE_BLEND, FN_LERP, FN_LERPROTATE, FN_LN, FN_MAX, FN_MIN, FN_MIN_ANGLE, FN_MOD, FN_POW,
+  FN_ROUND, FN_SIN, FN_SQRT, FN_TRUNC, FN_INVERSE_LERP, FN_SIGN, FN_COPY_SIGN, FN_PI,
+  FN_RANDOM, FN_RANDOM_INTEGER, FN_DIE_ROLL, FN_DIE_ROLL_INTEGER,
+  FN_EASE_FIRST /* 30 ease functions follow: in, out, in_out for each curve of ease_curves */
+};
+
+enum { EASE_QUAD, EASE_CUBIC, EASE_QUART, EASE_QUINT, EASE_SINE, EASE_EXPO, EASE_CIRC, EASE_BACK,
+       EASE_ELASTIC, EASE_BOUNCE, EASE_N };
+
+#define E3(c) {"ease_in_" c, 3, MOL_FN_PURE}, {"ease_out_" c, 3, MOL_FN_PURE}, {"ease_in_out_" c, 3, MOL_FN_PURE}
+
+const mol_mathfn mol_math_fns[] = {
+    {"abs", 1, MOL_FN_PURE}, {"acos", 1, MOL_FN_PURE}, {"asin", 1, MOL_FN_PURE}, {"atan", 1, MOL_FN_PURE},
+    {"atan2", 2, MOL_FN_PURE}, {"ceil", 1, MOL_FN_PURE}, {"clamp", 3, MOL_FN_PURE}, {"cos", 1, MOL_FN_PURE},
+    {"exp", 1, MOL_FN_PURE}, {"floor", 1, MOL_FN_PURE}, {"hermite_blend", 1, MOL_FN_PURE},
+    {"lerp", 3, MOL_FN_PURE}, {"lerprotate", 3, MOL_FN_PURE}, {"ln", 1, MOL_FN_PURE}, {"max", 2, MOL_FN_PURE},
+    {"min", 2, MOL_FN_PURE}, {"min_angle", 1, MOL_FN_PURE}, {"mod", 2, MOL_FN_PURE}, {"pow", 2, MOL_FN_PURE},
+    {"round", 1, MOL_FN_PURE}, {"sin", 1, MOL_FN_PURE}, {"sqrt", 1, MOL_FN_PURE}, {"trunc", 1, MOL_FN_PURE},
+    {"inverse_lerp", 3, MOL_FN_PURE}, {"sign", 1, MOL_FN_PURE}, {"copy_sign", 2, MOL_FN_PURE},
+    {"pi", 0, MOL_FN_CONST},
+    {"random", 2, MOL_FN_RANDOM}, {"random_integer", 2, MOL_FN_RANDOM}, {"die_roll", 3, MOL_FN_RANDOM},
+    {"die_roll_integer", 3, MOL_FN_RANDOM},
+    E3("quad"), E3("cubic"), E3("quart"), E3("quint"), E3("sine"),
+    E3("expo"), E3("circ"), E3("back"), E3("elastic"), E3("bounce"),
+};
+const int mol_math_nfns = (int)(sizeof mol_math_fns / sizeof mol_math_fns[0]);
+
+int molM_find(const char *name, size_t len) {
+  for (int i = 0; i < mol_math_nfns; i++)
+    if (strncmp(mol_math_fns[i].name, name, len) == 0 && mol_math_fns[i].name[len] == '\0') return i;
+  return -1;
+}
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+/* Wraps degrees into [-180, 180). */
+static float min_angle(float x) {
+  double d = (double)x - 360.0 * floor(((double)x + 180.0) / 360.0);
+  if (d >= 180.0) d -= 360.0; /* rounding at the upper edge */
+  return (float)d;
+}
+
+static double out_bounce(double t) {
+  const double n1 = 7.5625, d1 = 2.75;
+  if (t < 1.0 / d1) return n1 * t * t;
+  if (t < 2.0 / d1) return t -= 1.5 / d1, n1 * t * t + 0.75;
+  if (t < 2.5 / d1) return t -= 2.25 / d1, n1 * t * t + 0.9375;
+  return t -= 2.625 / d1, n1 * t * t + 0.984375;
+}
+
+/* The "in" form of each curve (§7.3). */
+static double ease_in(int curve, double t) {
+  switch (curve) {
+    case EASE_QUAD: return t * t;
+    case EASE_CUBIC: return t * t * t;
+    case EASE_QUART: return t * t * t * t;
+    case EASE_QUINT: return t * t * t * t * t;
+    case EASE_SINE: return 1.0 - cos(90.0 * t * DEG);
+    case EASE_EXPO: return t == 0.0 ? 0.0 : pow(2.0, 10.0 * t - 10.0);
+    case EASE_CIRC: return 1.0 - sqrt(1.0 - t * t);
+    case EASE_BACK: return 2.70158 * t * t * t - 1.70158 * t * t;
+    case EASE_ELASTIC:
+      if (t == 0.0) return 0.0;
+      if (t == 1.0) return 1.0;
+      return -pow(2.0, 10.0 * t - 10.0) * sin((10.0 * t - 10.75) * 120.0 * DEG);
+    case EASE_BOUNCE: return 1.0 - out_bounce(1.0 - t);
+    default: return t;
+  }
+}
+
+static float ease(int which, float start, float end, float tf) {
+  int curve = which / 3, form = which % 3;
+  double t = tf, e;
+  if (form == 0) e = ease_in(curve, t);
+  else if (form == 1) e = 1.0 - ease_in(curve, 1.0 - t);
+  else e = t < 0.5 ? ease_in(curve, 2.0 * t) / 2.0 : 1.0 - ease_in(curve, 2.0 - 2.0 * t) / 2.0;
+  return start + (end - start) * (float)e;
+}
+
+float molM_call(int fn, const float *a, int *divzero) {
+  switch (fn) {
+    case FN_ABS: return fabsf(a[0]);
+    case FN_ACOS: return (float)(acos(a[0]) / DEG);
+    case FN_ASIN: return (float)(asin(a[0]) / DEG);
+    case FN_ATAN: return (float)(atan(a[0]) / DEG);
+    case FN_ATAN2: return (float)(atan2(a[0], a[1]) / DEG);
+    case FN_CEIL: return ceilf(a[0]);
+    case FN_CLAMP: {
+      float v = a[0] < a[1] ? a[1] : a[0];
+      return v > a[2] ? a[2] : v;
+    }
+    case FN_COS: return (float)cos(a[0] * DEG);
+    case FN_EXP: return expf(a[0]);
+    case FN_FLOOR: return floorf(a[0]);
+    case FN_HERMITE_BLEND: return 3.0f * a[0] * a[0] - 2.0f * a[0] * a[0] * a[0];
+    case FN_LERP: return a[0] + (a[1] - a[0]) * a[2];
+    case FN_LERPROTATE: return a[0] + a[2] * min_angle(a[1] - a[0]);
+    case FN_LN: return logf(a[0]);
+    case FN_MAX: return a[0] > a[1] ? a[0] : a[1];
+    case FN_MIN: return a[0] < a[1] ? a[0] : a[1];
+    case FN_MIN_ANGLE: return min_angle(a[0]);
+    case FN_MOD:
+      if (a[1] == 0.0f) {
+        *divzero = 1;
+        return 0.0f;
+      }
+      return fmodf(a[0], a[1]);
+    case FN_POW: return powf(a[0], a[1]);
+    case FN_ROUND: return roundf(a[0]);
+    case FN_SIN: return (float)sin(a[0] * DEG);
+    case FN_SQRT: return sqrtf(a[0]);
+    case FN_TRUNC: return truncf(a[0]);
+    case FN_INVERSE_LERP: return a[0] == a[1] ? 0.0f : (a[2] - a[0]) / (a[1] - a[0]);
+    case FN_SIGN: return a[0] > 0.0f ? 1.0f : -1.0f;
+    case FN_COPY_SIGN: return copysignf(a[0], a[1]);
+    case FN_PI: return 3.14159265358979323846f;
+    default:
+      if (fn >= FN_EASE_FIRST && fn < FN_EASE_FIRST + 3 * EASE_N) return ease(fn - FN_EASE_FIRST, a[0], a[1], a[2]);
+      return 0.0f;
+  }
+}
+
+/* splitmix64 finaliser: a well-mixed 64-bit function of its input. */
+static uint64_t mix64(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+/* Uniform in [0,1): depends only on (seed, site, draw index). */
+static double uniform(mol_rng *r) {
+  uint64_t h = mix64(r->seed ^ mix64(((uint64_t)r->site << 32) | r->draw));
+  r->draw++;
+  return (double)(h >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static float rand_range(mol_rng *r, float lo, float hi) { return (float)(lo + (hi - (double)lo) * uniform(r)); }
+
+/* Uniform integer in [round(lo), round(hi)] (bounds swapped when reversed). */
+static float rand_int(mol_rng *r, float lo, float hi) {
+  double a = round(lo), b = round(hi);
+  if (b < a) {
+    double t = a;
+    a = b, b = t;
+  }
+  double span = b - a + 1.0;
+  if (!(span >= 1.0) || span > 16777216.0) return (float)a; /* NaN or beyond float integers */
+  double v = a + floor(uniform(r) * span);
+  return (float)(v > b ? b : v);
+}
+
+float molM_random(int fn, const float *a, mol_rng *r, uint32_t *capped) {
+  if (fn == FN_RANDOM) return rand_range(r, a[0], a[1]);
+  if (fn == FN_RANDOM_INTEGER) return rand_int(r, a[0], a[1]);
+  /* die rolls: n truncated, capped like loop() so a huge n cannot run unbounded */
+  float nf = a[0];
+  int n = nf > 0.0f ? (nf >= (float)MOL_MAX_LOOP ? MOL_MAX_LOOP : (int)nf) : 0;
+  if (nf > (float)MOL_MAX_LOOP) (*capped)++;
+  double sum = 0.0;
+  for (int i = 0; i < n; i++) sum += fn == FN_DIE_ROLL ? rand_range(r, a[1], a[2]) : rand_int(r, a[1], a[2]);
+  return (float)sum;
+}

@@ -1,0 +1,342 @@
+/* mol_vm.c — the bytecode interpreter (molV_ / mol_eval): one flat loop over the program,
+ * a fixed-size value stack and temp area on the C stack, no allocation, no hashing, no
+ * recursion. Every error the game reads as 0.0 is counted in ctx->stats. Also the variable
+ * store (mol_vars), mol_ctx_init and the stats report. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mol_internal.h"
+
+/* ---- variable store --------------------------------------------------------------------- */
+
+static const mol_value unset = {MOL_NULL, 0.0f, NULL};
+
+void mol_vars_init(mol_vars *v, const mol_symtab *s) {
+  v->count = s ? mol_symtab_variable_count(s) : 0;
+  v->slots = v->count ? malloc((size_t)v->count * sizeof *v->slots) : NULL;
+  if (!v->slots) v->count = 0;
+  mol_vars_clear(v);
+}
+
+void mol_vars_fini(mol_vars *v) {
+  free(v->slots);
+  v->slots = NULL;
+  v->count = 0;
+}
+
+void mol_vars_clear(mol_vars *v) {
+  for (int i = 0; i < v->count; i++) v->slots[i] = unset;
+}
+
+bool mol_vars_resize(mol_vars *v, const mol_symtab *s) {
+  int n = mol_symtab_variable_count(s);
+  if (n <= v->count) return true;
+  mol_value *slots = realloc(v->slots, (size_t)n * sizeof *slots);
+  if (!slots) return false;
+  for (int i = v->count; i < n; i++) slots[i] = unset;
+  v->slots = slots;
+  v->count = n;
+  return true;
+}
+
+void mol_vars_copy(mol_vars *dst, const mol_vars *src) {
+  int n = dst->count < src->count ? dst->count : src->count;
+  if (n) memcpy(dst->slots, src->slots, (size_t)n * sizeof *dst->slots);
+  for (int i = n; i < dst->count; i++) dst->slots[i] = unset;
+}
+
+void mol_ctx_init(mol_ctx *c, const mol_symtab *s) {
+  memset(c, 0, sizeof *c);
+  c->syms = s;
+  c->budget = MOL_DEFAULT_BUDGET;
+}
+
+/* ---- the interpreter ------------------------------------------------------------------- */
+
+static inline bool truthy(const mol_value *v) {
+  return v->kind == MOL_NUM ? v->num != 0.0f : v->kind != MOL_NULL;
+}
+
+/* Numeric value of an operand: strings and entities are bad_type (0.0). */
+static inline float num_of(const mol_value *v, mol_ctx *c) {
+  if (v->kind == MOL_NUM) return v->num;
+  if (v->kind != MOL_NULL) c->stats.bad_type++;
+  return 0.0f;
+}
+
+static bool values_equal(const mol_value *a, const mol_value *b) {
+  if (a->kind == MOL_STR && b->kind == MOL_STR)
+    return a->str == b->str || (a->str && b->str && strcmp(a->str, b->str) == 0);
+  if (a->kind == MOL_STR || b->kind == MOL_STR) return false;
+  if (a->kind == MOL_ENTITY || b->kind == MOL_ENTITY) return a->kind == b->kind && a->num == b->num;
+  return (a->kind == MOL_NUM ? a->num : 0.0f) == (b->kind == MOL_NUM ? b->num : 0.0f);
+}
+
+static void copy_members(mol_value *slots, int count, const mol_copy_pair *pr, mol_ctx *c, int space) {
+  for (int i = 0; i < pr->n; i++) {
+    int d = pr->members[2 * i], s = pr->members[2 * i + 1];
+    if (d >= count || s >= count) continue;
+    slots[d] = slots[s];
+    if (c->on_write && slots[d].kind != MOL_NULL) c->on_write(c->user, space, d, slots[d]);
+  }
+}
+
+mol_value mol_eval(const mol_program *p, mol_ctx *c) {
+  if (!p) return mol_num(0.0f);
+  if (p->is_const) return p->const_value;
+  mol_value stack[MOL_STACK_SIZE];
+  mol_value temps[MOL_MAX_TEMPS];
+  for (int i = 0; i < p->ntemps; i++)
+    temps[i] = c->temp_init && i < c->n_temp_init ? c->temp_init[i] : unset;
+  mol_value *top = stack - 1; /* top of stack; the compiler proved it stays below MOL_STACK_SIZE */
+  const uint32_t *pc = p->code;
+  const float *k = p->k;
+  const char *const *strs = p->s;
+  int64_t budget = c->budget ? (int64_t)c->budget : (int64_t)MOL_DEFAULT_BUDGET;
+  mol_rng rng = {c->seed, 0, 0};
+  mol_value *vars = c->vars ? c->vars->slots : NULL;
+  int nvars = c->vars ? c->vars->count : 0;
+  for (;;) {
+    uint32_t ins = *pc++;
+    int32_t a = MOL_ARG(ins);
+    switch (MOL_OP(ins)) {
+      case OP_PUSHK: ++top, top->kind = MOL_NUM, top->num = k[a]; break;
+      case OP_PUSHS: ++top, top->kind = MOL_STR, top->num = 0.0f, top->str = strs[a]; break;
+      case OP_PUSHTHIS: ++top, top->kind = MOL_NUM, top->num = c->this_value; break;
+      case OP_POP: top -= a; break;
+      case OP_LOADV:
+      case OP_LOADV_G: {
+        ++top;
+        *top = a < nvars ? vars[a] : unset;
+        if (top->kind == MOL_NULL && MOL_OP(ins) == OP_LOADV) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
+        break;
+      }
+      case OP_LOADT:
+      case OP_LOADT_G:
+        ++top;
+        *top = temps[a];
+        if (top->kind == MOL_NULL && MOL_OP(ins) == OP_LOADT) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
+        break;
+      case OP_LOADC:
+      case OP_LOADC_G:
+        ++top;
+        *top = c->context && a < c->context->count ? c->context->slots[a] : unset;
+        if (top->kind == MOL_NULL && MOL_OP(ins) == OP_LOADC) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
+        break;
+      case OP_STOREV:
+        if (a < nvars) {
+          vars[a] = *top;
+          if (c->on_write) c->on_write(c->user, MOL_SPACE_VARIABLE, a, *top);
+        }
+        break;
+      case OP_STORET:
+        temps[a] = *top;
+        if (c->on_write) c->on_write(c->user, MOL_SPACE_TEMP, a, *top);
+        break;
+      case OP_STOREC:
+        if (c->context && a < c->context->count) {
+          c->context->slots[a] = *top;
+          if (c->on_write) c->on_write(c->user, MOL_SPACE_CONTEXT, a, *top);
+        }
+        break;
+      case OP_COPYV: {
+        const mol_copy_pair *pr = c->syms ? molS_pair(c->syms, a) : NULL;
+        if (pr && vars) copy_members(vars, nvars, pr, c, MOL_SPACE_VARIABLE);
+        break;
+      }
+      case OP_COPYT: copy_members(temps, p->ntemps, &p->temp_pairs[a], c, MOL_SPACE_TEMP); break;
+      case OP_QUERY:
+      case OP_QUERY_G: {
+        uint32_t w = *pc++;
+        int nargs = (int)(w & 0xffu);
+        uint32_t mi = w >> 8;
+        mol_call call = {a, nargs, top - nargs + 1, mi == 0xffffffu ? NULL : strs[mi]};
+        mol_query_fn fn = a < c->n_queries ? c->queries[a] : NULL;
+        mol_value r = fn ? fn(c->user, &call) : unset;
+        top -= nargs;
+        *++top = r;
+        if (r.kind == MOL_NULL && MOL_OP(ins) == OP_QUERY) c->stats.unknown_query++, top->kind = MOL_NUM, top->num = 0.0f;
+        break;
+      }
+      case OP_MATH: {
+        int n = mol_math_fns[a].arity;
+        float args[3];
+        for (int i = 0; i < n; i++) args[i] = num_of(top - n + 1 + i, c);
+        int dz = 0;
+        float r = molM_call(a, args, &dz);
+        if (dz) c->stats.div_by_zero++;
+        top -= n - 1;
+        top->kind = MOL_NUM, top->num = r;
+        break;
+      }
+      case OP_RANDOM: {
+        rng.site = *pc++;
+        int n = mol_math_fns[a].arity;
+        float args[3];
+        for (int i = 0; i < n; i++) args[i] = num_of(top - n + 1 + i, c);
+        if (n == 3 && args[0] > 0.0f) budget -= args[0] > (float)MOL_MAX_LOOP ? MOL_MAX_LOOP : (int64_t)args[0];
+        float r = molM_random(a, args, &rng, &c->stats.loop_capped);
+        top -= n - 1;
+        top->kind = MOL_NUM, top->num = r;
+        break;
+      }
+      case OP_NEG: top->num = -num_of(top, c), top->kind = MOL_NUM; break;
+      case OP_NOT: top->num = truthy(top) ? 0.0f : 1.0f, top->kind = MOL_NUM; break;
+#define ARITH(OPC, EXPR)                                              \
+  case OPC: {                                                         \
+    float x = num_of(top - 1, c), y = num_of(top, c);                 \
+    --top;                                                            \
+    top->kind = MOL_NUM, top->num = (EXPR);                           \
+    break;                                                            \
+  }
+      ARITH(OP_ADD, x + y)
+      ARITH(OP_SUB, x - y)
+      ARITH(OP_MUL, x * y)
+      ARITH(OP_LT, (float)(x < y))
+      ARITH(OP_LE, (float)(x <= y))
+      ARITH(OP_GT, (float)(x > y))
+      ARITH(OP_GE, (float)(x >= y))
+#undef ARITH
+      case OP_DIV: {
+        float x = num_of(top - 1, c), y = num_of(top, c);
+        --top;
+        top->kind = MOL_NUM;
+        if (y == 0.0f) c->stats.div_by_zero++, top->num = 0.0f;
+        else top->num = x / y;
+        break;
+      }
+      case OP_EQ:
+      case OP_NE: {
+        bool eq = values_equal(top - 1, top);
+        --top;
+        top->kind = MOL_NUM, top->num = (float)(eq == (MOL_OP(ins) == OP_EQ));
+        break;
+      }
+      case OP_BOOL: top->num = truthy(top) ? 1.0f : 0.0f, top->kind = MOL_NUM; break;
+      case OP_JMP: pc += a; break;
+      case OP_JMPF:
+        if (!truthy(top)) pc += a;
+        --top;
+        break;
+      case OP_ANDJ:
+        if (!truthy(top)) top->kind = MOL_NUM, top->num = 0.0f, pc += a;
+        else --top;
+        break;
+      case OP_ORJ:
+        if (truthy(top)) top->kind = MOL_NUM, top->num = 1.0f, pc += a;
+        else --top;
+        break;
+      case OP_COALESCE:
+        if (top->kind == MOL_NULL) --top;
+        else pc += a;
+        break;
+      case OP_ARRAY: {
+        const char *name = strs[a];
+        float f = num_of(top, c);
+        const mol_array *arr = NULL;
+        for (int i = 0; i < c->n_arrays; i++)
+          if (c->arrays[i].name == name || strcmp(c->arrays[i].name, name) == 0) {
+            arr = &c->arrays[i];
+            break;
+          }
+        if (!arr || arr->count <= 0) {
+          c->stats.bad_reference++;
+          top->kind = MOL_NUM, top->num = 0.0f;
+          break;
+        }
+        /* index rule (§6): truncate toward zero, negative → 0, then modulo the length */
+        long idx = f > 0.0f ? (f >= 2147483647.0f ? 2147483647L : (long)f) : 0;
+        top->kind = MOL_STR, top->num = 0.0f, top->str = arr->items[idx % arr->count];
+        break;
+      }
+      case OP_ARROW: {
+        mol_value r = unset;
+        if (top->kind == MOL_ENTITY && c->arrow) r = c->arrow(c->user, *top, strs[a]);
+        else c->stats.bad_reference++;
+        if (r.kind == MOL_NULL) r = mol_num(0.0f);
+        *top = r;
+        break;
+      }
+      case OP_LOOPINIT: {
+        float n = num_of(top, c);
+        if (n > (float)MOL_MAX_LOOP) c->stats.loop_capped++, n = (float)MOL_MAX_LOOP;
+        top->kind = MOL_NUM, top->num = n >= 1.0f ? truncf(n) : 0.0f;
+        break;
+      }
+      case OP_LOOPNEXT:
+        if (top->num <= 0.0f) pc += a;
+        else top->num -= 1.0f;
+        break;
+      case OP_LOOPBACK:
+        budget += a; /* a < 0: the length of the loop body */
+        if (budget < 0) {
+          c->stats.budget_exceeded++;
+          return mol_num(0.0f);
+        }
+        pc += a;
+        break;
+      case OP_EACH: {
+        uint32_t w = *pc++;
+        int space = (int)(w >> 24), slot = (int)(w & 0xffffffu);
+        mol_value v = *top--;
+        if (v.kind != MOL_ENTITY) { /* offline, collections hold at most one entity */
+          pc += a;
+          break;
+        }
+        if (space == MOL_SPACE_TEMP) temps[slot] = v;
+        else if (slot < nvars) vars[slot] = v;
+        if (c->on_write) c->on_write(c->user, space, slot, v);
+        break;
+      }
+      case OP_RET: {
+        mol_value r = *top;
+        if (r.kind == MOL_NULL) r = mol_num(0.0f);
+        if (r.kind != MOL_STR) r.str = NULL;
+        return r;
+      }
+      default: return mol_num(0.0f); /* unreachable: the compiler emits only the ops above */
+    }
+  }
+}
+
+float mol_eval_num(const mol_program *p, mol_ctx *c) {
+  mol_value v = mol_eval(p, c);
+  if (v.kind == MOL_NUM) return v.num;
+  if (v.kind != MOL_NULL) c->stats.bad_type++;
+  return 0.0f;
+}
+
+/* ---- reporting ------------------------------------------------------------------------- */
+
+int mol_stats_report(const mol_stats *st, const mol_program *p, const mol_origin *origin, mr_diags *d) {
+  static const struct {
+    size_t off;
+    int code;
+    const char *what;
+  } rows[] = {
+      {offsetof(mol_stats, unknown_query), MOL_W_UNKNOWN_QUERY, "unknown query (read as 0)"},
+      {offsetof(mol_stats, unset_variable), MOL_W_UNSET_VARIABLE, "read of an unset variable (read as 0)"},
+      {offsetof(mol_stats, div_by_zero), MOL_W_DIV_ZERO, "division by zero (read as 0)"},
+      {offsetof(mol_stats, budget_exceeded), MOL_W_BUDGET, "evaluation stopped by the instruction budget (read as 0)"},
+      {offsetof(mol_stats, loop_capped), MOL_W_LOOP_CAP, "loop count capped at 1024"},
+      {offsetof(mol_stats, bad_type), MOL_W_BAD_TYPE, "string or entity used as a number (read as 0)"},
+      {offsetof(mol_stats, bad_reference), MOL_W_BAD_REFERENCE, "'->' on a non-entity or unknown/empty array (read as 0)"},
+  };
+  if (!st || !d) return 0;
+  mr_loc loc = {0};
+  if (origin) loc.file = origin->file, loc.line = origin->line, loc.col = origin->col, loc.json_path = origin->json_path;
+  const char *src = p ? p->source : NULL;
+  int pushed = 0;
+  for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
+    uint32_t n;
+    memcpy(&n, (const char *)st + rows[i].off, sizeof n);
+    if (!n) continue;
+    if (src) mr_warning(d, rows[i].code, &loc, "%s, %u time%s, in '%.60s%s'", rows[i].what, n, n == 1 ? "" : "s", src,
+                        strlen(src) > 60 ? "…" : "");
+    else mr_warning(d, rows[i].code, &loc, "%s, %u time%s", rows[i].what, n, n == 1 ? "" : "s");
+    pushed++;
+  }
+  return pushed;
+}
