@@ -1,0 +1,135 @@
+/* scene_internal.h — what the loaders of src/scene/ share: the load context, saved source
+ * locations (documents are freed after each file), the geometry set with inheritance, and the
+ * per-kind parsers the pack stack drives. Not part of the public contract (tests may use it). */
+#ifndef MR_SCENE_INTERNAL_H
+#define MR_SCENE_INTERNAL_H
+
+#include <stdbool.h>
+
+#include "animation.h"
+#include "arena.h"
+#include "diag.h"
+#include "entity.h"
+#include "geometry.h"
+#include "json.h"
+#include "molang.h"
+#include "render_controller.h"
+
+/* Diagnostic codes of src/scene/ (3xxx; 3001–3003 are in json.h). docs/diagnostics.md lists them. */
+enum {
+  /* packs (30xx) */
+  SCN_E_PACK_OPEN = 3010,      /* a pack folder cannot be opened */
+  SCN_W_DUPLICATE_ID = 3011,   /* two files of one pack define the same identifier; the later path wins */
+  SCN_E_PATH_ESCAPE = 3012,    /* a path leaves the pack root (.., absolute, symlink) */
+  SCN_W_NO_MANIFEST = 3013,    /* a pack without manifest.json (engine version taken as 0.0.0) */
+  SCN_E_LIMIT = 3014,          /* a numbered limit was exceeded (files, bones, keys...) */
+  SCN_W_BAD_VERSION = 3015,    /* a version string that is not "a.b.c" */
+  SCN_N_OVERRIDE = 3016,       /* a later pack overrides an identifier (note) */
+  /* geometry (31xx) */
+  SCN_E_NEGATIVE_SIZE = 3101,
+  SCN_W_UNKNOWN_PARENT = 3102, /* bone parent not in the geometry: the bone becomes a root */
+  SCN_E_PARENT_CYCLE = 3103,
+  SCN_E_INHERIT_CYCLE = 3104,
+  SCN_W_INHERIT_MISSING = 3105, /* geometry.a:geometry.b with b absent: a loads without it */
+  SCN_W_DUPLICATE_BONE = 3106,
+  SCN_W_NO_TEXTURE_SIZE = 3107,
+  SCN_N_CUBE_PIVOT = 3108,      /* cube rotation without pivot: the box centre is used (§3.4, §10.5) */
+  SCN_W_UV_ROTATION = 3109,     /* uv_rotation not a multiple of 90 */
+  SCN_E_BAD_GEOMETRY = 3110,    /* a geometry object that is not usable (no identifier, ...) */
+  SCN_W_BAD_POLY = 3111,
+  /* animations and controllers (32xx) */
+  SCN_E_BAD_KEYTIME = 3201,     /* keyframe time that is not a number */
+  SCN_W_DUPLICATE_KEY = 3202,   /* two keyframes at the same time */
+  SCN_W_BAD_LOOP = 3203,
+  SCN_E_MISSING_STATE = 3204,   /* transition or initial_state naming no state */
+  SCN_W_MISSING_ANIM = 3205,    /* a short name or identifier that resolves to nothing */
+  SCN_W_COMMAND = 3206,         /* an event/command string skipped in on_entry/on_exit */
+  /* render controllers and entities (33xx) */
+  SCN_W_MISSING_GEOMETRY = 3301,
+  SCN_W_MISSING_RC = 3302,
+  SCN_W_MISSING_TEXTURE = 3303,
+  SCN_W_UNKNOWN_SHORT = 3304,   /* a render controller names a short name the entity lacks */
+  /* textures (34xx) */
+  SCN_W_TEXTURE_DECODE = 3401,  /* unreadable or truncated image: placeholder */
+  SCN_E_TEXTURE_TOO_BIG = 3402, /* header announces more than the limit: refused before decoding */
+  SCN_W_TEXTURE_SET = 3403,
+  /* scene files (35xx) */
+  SCN_E_SCENE = 3501,
+  SCN_W_SCENE_VALUE = 3502
+};
+
+/* A source location that outlives its document (strings in the pack arena). */
+typedef struct scn_where {
+  const char *file;
+  const char *path;
+  int line, col;
+} scn_where;
+
+/* The context every loader receives. */
+typedef struct scn_load {
+  mr_arena *arena;        /* the pack arena: everything loaded lives here */
+  mol_symtab *syms;
+  mr_diags *diags;
+  const scn_json *doc;    /* the file being read */
+  const char *rel;        /* its pack-relative path (arena) */
+  const char *display;    /* the name diagnostics show (arena) */
+  int pack;               /* index of its pack in the stack */
+} scn_load;
+
+scn_where scn_where_of(scn_load *L, const cJSON *node);
+mr_level scn_diag_where(mr_diags *d, mr_level level, int code, const scn_where *w, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+/* Shorthand for scn_json_diag on the current document. */
+#define SCN_DIAG(L, level, code, node, ...) scn_json_diag((L)->doc, (L)->diags, (level), (code), (node), __VA_ARGS__)
+
+/* Lower-case copy in the arena. */
+char *scn_lower(mr_arena *a, const char *s);
+
+/* A string → pointer map with case-insensitive keys (stored lower case), insertion order kept.
+ * Memory is malloc'd (fini frees it); keys are copied into the map's own storage. */
+typedef struct scn_map {
+  char **keys;
+  void **vals;
+  int count, cap;
+  int *slots;        /* open addressing: index+1, 0 empty */
+  int n_slots;
+} scn_map;
+void scn_map_init(scn_map *m);
+void scn_map_fini(scn_map *m);
+/* The value slot of key, or NULL when absent. */
+void **scn_map_find(const scn_map *m, const char *key);
+/* Inserts or replaces; returns the previous value (NULL if none). False-y on out of memory. */
+void *scn_map_put(scn_map *m, const char *key, void *val);
+/* Sorts entries by key (strcmp of the lower-case keys); indices change. */
+void scn_map_sort(scn_map *m);
+
+/* ---- geometry set: drafts from files, inheritance, final models ------------------------- */
+
+typedef struct geo_set geo_set;
+geo_set *geo_set_create(mr_arena *arena, mr_diags *diags);
+void geo_set_destroy(geo_set *s);
+/* Reads every geometry of one parsed models file (any format version). Identifiers already
+ * present are replaced: by a later pack silently, within one pack with SCN_W_DUPLICATE_ID. */
+void geo_set_add(geo_set *s, scn_load *L, const cJSON *root);
+/* Resolves inheritance and builds every model; after this only lookups are valid. */
+void geo_set_finish(geo_set *s);
+const geo_model *geo_set_find(const geo_set *s, const char *identifier);
+int geo_set_count(const geo_set *s);
+const geo_model *geo_set_at(const geo_set *s, int i); /* sorted by identifier */
+
+/* ---- animations, controllers, render controllers, entities ------------------------------- */
+
+/* Each returns the objects of one file (arena), n in *n; errors skip the object. */
+scn_animation **scn_animations_read(scn_load *L, const cJSON *root, int *n);
+scn_controller **scn_controllers_read(scn_load *L, const cJSON *root, int *n);
+scn_render_controller **scn_render_controllers_read(scn_load *L, const cJSON *root, int *n);
+
+/* Compiles one Molang string (NULL on error, pushed). `node` locates it for diagnostics. */
+const mol_program *scn_compile(scn_load *L, const cJSON *node, const char *src);
+/* A number or a Molang string as scn_expr (constants folded through mol_program_constant). */
+bool scn_expr_read(scn_load *L, const cJSON *v, scn_expr *out);
+
+#endif

@@ -1,0 +1,148 @@
+/* util.c — small helpers the scene loaders share: saved locations, lower-case copies, the
+ * case-insensitive string map, Molang compilation with JSON origins. */
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scene_internal.h"
+
+char *scn_lower(mr_arena *a, const char *s) {
+  char *p = mr_arena_strdup(a, s ? s : "");
+  if (!p) return NULL;
+  for (char *q = p; *q; q++)
+    if (*q >= 'A' && *q <= 'Z') *q = (char)(*q + 32);
+  return p;
+}
+
+scn_where scn_where_of(scn_load *L, const cJSON *node) {
+  scn_where w = {0};
+  w.file = L->display;
+  if (node && L->doc) {
+    char path[512];
+    scn_json_path(L->doc, node, path, sizeof path);
+    w.path = path[0] ? mr_arena_strdup(L->arena, path) : NULL;
+    scn_json_pos(L->doc, node, node->string != NULL, &w.line, &w.col);
+  }
+  return w;
+}
+
+mr_level scn_diag_where(mr_diags *d, mr_level level, int code, const scn_where *w, const char *fmt, ...) {
+  mr_loc loc = {0};
+  if (w) {
+    loc.file = w->file;
+    loc.line = w->line;
+    loc.col = w->col;
+    loc.json_path = w->path;
+  }
+  va_list ap;
+  va_start(ap, fmt);
+  mr_level l = mr_diag_vpush(d, level, code, &loc, fmt, ap);
+  va_end(ap);
+  return l;
+}
+
+/* ---- map ---------------------------------------------------------------------------------- */
+
+static uint32_t hash_str(const char *s) {
+  uint32_t h = 2166136261u;
+  for (; *s; s++) {
+    unsigned char c = (unsigned char)*s;
+    if (c >= 'A' && c <= 'Z') c = (unsigned char)(c + 32);
+    h = (h ^ c) * 16777619u;
+  }
+  return h;
+}
+
+void scn_map_init(scn_map *m) { memset(m, 0, sizeof *m); }
+
+void scn_map_fini(scn_map *m) {
+  for (int i = 0; i < m->count; i++) free(m->keys[i]);
+  free(m->keys);
+  free(m->vals);
+  free(m->slots);
+  memset(m, 0, sizeof *m);
+}
+
+static int map_index(const scn_map *m, const char *key) {
+  if (!m->n_slots) return -1;
+  uint32_t h = hash_str(key) & (uint32_t)(m->n_slots - 1);
+  while (m->slots[h]) {
+    int i = m->slots[h] - 1;
+    if (scn_json_key_eq(m->keys[i], key)) return i;
+    h = (h + 1) & (uint32_t)(m->n_slots - 1);
+  }
+  return -1;
+}
+
+void **scn_map_find(const scn_map *m, const char *key) {
+  int i = map_index(m, key);
+  return i < 0 ? NULL : &m->vals[i];
+}
+
+static void map_rehash(scn_map *m) {
+  memset(m->slots, 0, (size_t)m->n_slots * sizeof *m->slots);
+  for (int i = 0; i < m->count; i++) {
+    uint32_t h = hash_str(m->keys[i]) & (uint32_t)(m->n_slots - 1);
+    while (m->slots[h]) h = (h + 1) & (uint32_t)(m->n_slots - 1);
+    m->slots[h] = i + 1;
+  }
+}
+
+void *scn_map_put(scn_map *m, const char *key, void *val) {
+  int i = map_index(m, key);
+  if (i >= 0) {
+    void *old = m->vals[i];
+    m->vals[i] = val;
+    return old;
+  }
+  if (m->count == m->cap) {
+    int ncap = m->cap ? m->cap * 2 : 64;
+    char **k = realloc(m->keys, (size_t)ncap * sizeof *k);
+    if (!k) return NULL;
+    m->keys = k;
+    void **v = realloc(m->vals, (size_t)ncap * sizeof *v);
+    if (!v) return NULL;
+    m->vals = v;
+    m->cap = ncap;
+  }
+  if ((m->count + 1) * 2 > m->n_slots) {
+    int ns = m->n_slots ? m->n_slots * 2 : 128;
+    int *sl = realloc(m->slots, (size_t)ns * sizeof *sl);
+    if (!sl) return NULL;
+    m->slots = sl;
+    m->n_slots = ns;
+    map_rehash(m);
+  }
+  size_t n = strlen(key);
+  char *k = malloc(n + 1);
+  if (!k) return NULL;
+  for (size_t c = 0; c <= n; c++) k[c] = (key[c] >= 'A' && key[c] <= 'Z') ? (char)(key[c] + 32) : key[c];
+  m->keys[m->count] = k;
+  m->vals[m->count] = val;
+  uint32_t h = hash_str(k) & (uint32_t)(m->n_slots - 1);
+  while (m->slots[h]) h = (h + 1) & (uint32_t)(m->n_slots - 1);
+  m->slots[h] = ++m->count;
+  return NULL;
+}
+
+typedef struct kv {
+  char *k;
+  void *v;
+} kv;
+static int kv_cmp(const void *a, const void *b) { return strcmp(((const kv *)a)->k, ((const kv *)b)->k); }
+
+void scn_map_sort(scn_map *m) {
+  if (m->count < 2) return;
+  kv *t = malloc((size_t)m->count * sizeof *t);
+  if (!t) return;
+  for (int i = 0; i < m->count; i++) t[i] = (kv){m->keys[i], m->vals[i]};
+  qsort(t, (size_t)m->count, sizeof *t, kv_cmp);
+  for (int i = 0; i < m->count; i++) {
+    m->keys[i] = t[i].k;
+    m->vals[i] = t[i].v;
+  }
+  free(t);
+  map_rehash(m);
+}
