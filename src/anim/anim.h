@@ -11,7 +11,11 @@
 #include "arena.h"
 #include "diag.h"
 #include "pack.h"
+/* scenefile.h's header comment trips -Wcomment (requested fix: requests-scene.md) */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wcomment"
 #include "scenefile.h"
+#pragma GCC diagnostic pop
 
 /* ---- the per-frame result ------------------------------------------------------------- */
 
@@ -48,6 +52,14 @@ typedef struct anim_material {
   bool cull_back;
 } anim_material;
 
+/* A locator of the layer's geometry (§3.9), posed: F_b of its bone times the model scale
+ * applied to its offset/rotation. Column-major, B space, model units, like anim_bone.world. */
+typedef struct anim_locator {
+  const char *name;
+  int bone;                  /* index into anim_layer.bones */
+  float world[16];
+} anim_locator;
+
 /* One render-controller layer whose condition held this frame (§2 step 5). */
 typedef struct anim_layer {
   const scn_render_controller *rc;
@@ -62,6 +74,10 @@ typedef struct anim_layer {
   float uv_offset[2], uv_scale[2];  /* uv_anim (normalised UV), default 0,0 / 1,1 */
   bool ignore_lighting;
   float light_multiplier;           /* default 1 */
+  /* added by anim (appended, no existing field changed): */
+  anim_locator *locators;           /* geometry->n_locators entries */
+  int n_locators;
+  float model_scale[3];             /* scale × (scaleX, scaleY, scaleZ), already in world[] */
 } anim_layer;
 
 /* The controller states, for reports (`mobrender pose`). */
@@ -108,6 +124,22 @@ bool anim_instance_frame(anim_instance *inst, int frame, mr_arena *frame_arena, 
 
 /* Posed bounds of a frame in world blocks (all visible cubes of all layers); false if empty. */
 bool anim_frame_bounds(const anim_frame *f, float min[3], float max[3]);
+
+/* ---- helpers (added by anim) ------------------------------------------------------------ */
+
+/* Warnings pushed by this instance so far (distinct diagnostics), and all events counted. */
+uint32_t anim_instance_diag_warnings(const anim_instance *inst);
+uint32_t anim_instance_warning_events(const anim_instance *inst);
+/* The entity this instance animates. */
+const scn_entity *anim_instance_entity(const anim_instance *inst);
+
+/* Material class of a material name by the §9 rules (variant suffix after '.' ignored). */
+anim_material_kind anim_material_classify(const char *name, bool *cull_back);
+const char *anim_material_kind_name(anim_material_kind k); /* "opaque", "alphatest", … */
+
+/* A column-major B-space matrix as row-major 4×4 in the raw file convention (x_raw = −x_B):
+ * M_raw = C·M_B·C with C = diag(−1,1,1,1). */
+void anim_matrix_b_to_raw_rows(const float b[16], float raw_rows[16]);
 
 /* Diagnostic codes of this module (4xxx). */
 enum {

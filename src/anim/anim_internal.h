@@ -1,0 +1,184 @@
+/* anim_internal — the instance's private state shared by the files of src/anim/: the static
+ * node tree (root list, controllers, their states' animations), the simulated state that
+ * checkpoints copy, the per-frame contribution list, and the Molang evaluation wrapper. */
+#ifndef MR_ANIM_INTERNAL_H
+#define MR_ANIM_INTERNAL_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "anim.h"
+
+/* ---- static tree (built once per instance) ------------------------------------------- */
+
+typedef enum anim_node_kind { ANIM_NODE_CLIP = 0, ANIM_NODE_CTRL } anim_node_kind;
+
+typedef struct anim_node {
+  anim_node_kind kind;
+  const char *name;               /* short name (or identifier) for reports */
+  const mol_program *blend;       /* entry weight (root blend / state entry), NULL = 1 */
+  float const_weight;             /* × (scene override weight), default 1 */
+  int override_idx;               /* index into placement->animations, or -1 */
+  const scn_animation *anim;      /* CLIP */
+  int *maps;                      /* CLIP: per entity geometry slot, n_bones ints → geo bone, -1 */
+  const scn_controller *ctrl;     /* CTRL */
+  int *state_first, *state_count; /* CTRL: per state, range in inst->children */
+  int slot;                       /* index into sim clips[] or ctrls[] */
+} anim_node;
+
+/* ---- simulated state (what a checkpoint copies) --------------------------------------- */
+
+typedef struct anim_clip_state {
+  bool active;        /* started (entry weight > 0 since the last reset) */
+  bool playing;       /* start_delay elapsed */
+  bool finished;
+  bool contributed;
+  int start_frame, play_frame;
+  float delay;        /* start_delay */
+  float anim_time;
+  float prev_sample;  /* for timeline events; < 0 = nothing sampled yet */
+  float cycle_start, loop_delay;
+} anim_clip_state;
+
+typedef struct anim_ctrl_state {
+  bool started;
+  int state;
+  int entry_frame;
+  int blend_from;     /* state blending out, or -1 */
+  int blend_frame;
+} anim_ctrl_state;
+
+typedef struct anim_sim {
+  int frame;          /* last simulated frame, -1 = none */
+  bool initialized;
+  anim_clip_state *clips;
+  anim_ctrl_state *ctrls;
+  mol_value *vars;    /* copy of the variable slots (checkpoints only) */
+} anim_sim;
+
+/* ---- per-frame contribution list (phase A output, replayed per geometry) --------------- */
+
+typedef enum anim_op_kind { ANIM_OP_CLIP = 0, ANIM_OP_SP_BEGIN, ANIM_OP_SP_SWITCH, ANIM_OP_SP_END } anim_op_kind;
+
+typedef struct anim_op {
+  anim_op_kind kind;
+  int node;           /* CLIP */
+  int ctrl_node;      /* enclosing controller node or -1 (for its queries) */
+  float anim_time, sample, weight; /* CLIP; weight = p for SP_BEGIN */
+} anim_op;
+
+/* Accumulated channel values of one bone (raw convention). */
+typedef struct anim_acc {
+  float rot[3], pos[3], scl[3];
+  bool rel_entity;
+} anim_acc;
+
+/* ---- the instance --------------------------------------------------------------------- */
+
+struct anim_instance {
+  const scn_pack *pack;
+  const scn_entity *entity;
+  const scn_scene_entity *placement;
+  mol_symtab *syms;
+  float fps, dt;
+  uint64_t seed;
+
+  /* tree */
+  anim_node *nodes;
+  int n_nodes, cap_nodes;
+  int *children;
+  int n_children, cap_children;
+  int *roots;
+  int n_roots;
+  int n_clips, n_ctrls;
+  int n_geos;                     /* entity geometry slots */
+  int primary_geo;                /* slot used for simulation-time bone queries, -1 none */
+  bool channel_side_effects;      /* some channel expression assigns variables */
+
+  int *var_ov_ids;                /* placement->variables ids */
+  bool rc_side_effects;           /* some render-controller expression assigns variables */
+  mol_value *vars_scratch;        /* save/restore around output passes */
+
+  /* queries */
+  mol_query_fn *qtab;
+  float *qval;
+  const char **qstr;
+  int n_q;
+  int q_anim_time, q_delta_time, q_life_time;
+
+  /* molang */
+  mol_vars vars;
+  mol_ctx mctx;
+  int unknown_qid;                /* set by the unknown-query handler */
+
+  /* evaluation context read by query handlers */
+  struct {
+    float anim_time, lerp_alpha, delta, life_time;
+    int ctrl_node;                /* -1 = none */
+    const geo_model *geo;
+    int frame;
+  } ev;
+
+  /* simulation */
+  anim_sim sim;
+  anim_sim *checkpoints;
+  int n_checkpoints, cap_checkpoints;
+  int checkpoint_interval;
+
+  anim_op *ops;
+  int n_ops, cap_ops;
+
+  /* pose scratch */
+  anim_acc *acc;                  /* max bones */
+  anim_acc *acc_stack;            /* shortest-path blend saves: 3 × depth × max bones */
+  int max_bones;
+  float *mats;                    /* 16 × max bones */
+
+  /* warnings */
+  mr_diags *diags;
+  uint64_t *seen;                 /* dedupe keys (open addressing, 0 = empty) */
+  int seen_cap, seen_count;
+  uint32_t frame_warnings;
+  uint32_t total_warnings;
+  uint32_t diag_warnings;         /* distinct diagnostics pushed */
+};
+
+/* anim_instance_create with an explicit symtab; `pack` may be NULL (tests with data built in
+ * C; overrides by full identifier then need the entity's map). */
+anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms, const scn_entity *entity,
+                                         const anim_options *opts, mr_diags *diags);
+int anim_entity_find_anim(const scn_entity *e, const char *name);
+const geo_model *anim_entity_geometry(const scn_entity *e, const char *name);
+const scn_texture *anim_entity_texture(const scn_entity *e, const char *name);
+const char *anim_entity_material(const scn_entity *e, const char *name);
+
+/* Evaluates a program with `this` = this_v; Molang events become deduplicated warnings. */
+float anim_eval_num(anim_instance *I, const mol_program *p, float this_v);
+mol_value anim_eval(anim_instance *I, const mol_program *p);
+static inline float anim_expr(anim_instance *I, const scn_expr *e, float this_v) {
+  return e->prog ? anim_eval_num(I, e->prog, this_v) : e->value;
+}
+/* Pushes a warning once per key (later ones only counted). */
+void anim_warn_once(anim_instance *I, uint64_t key, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* clip.c: samples one channel at animation time t into out[3]; `this3` = accumulated values. */
+void anim_channel_sample(anim_instance *I, const scn_channel *ch, float t, const float this3[3], float out[3],
+                         const char *bone);
+/* Evaluates one keyframe segment search: exposed for tests through the public API only. */
+
+/* pose.c */
+void anim_pose_rest(const geo_model *g, anim_acc *acc);
+void anim_pose_eval(anim_instance *I, int geo_slot, const geo_model *g, anim_acc *acc);
+void anim_pose_matrices(anim_instance *I, const geo_model *g, const anim_acc *acc, const float model_scale[3],
+                        float *mats);
+/* appearance */
+bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const float model_scale[3]);
+
+/* rest rotation of a bone (§3.3: `rotation` ignored when equal to bind_pose_rotation) */
+void anim_bone_rest_rotation(const geo_bone *b, float out[3]);
+
+#endif

@@ -1,0 +1,363 @@
+/* appearance.c — render controllers per frame (§6): layers in list order, geometry, texture
+ * slots, material and part_visibility per bone (last match wins), colours with `this`,
+ * uv_anim and lighting flags; the §9 material classes; posed bounds of a frame. */
+#include <math.h>
+#include <string.h>
+#include <strings.h>
+
+#include <cglm/cglm.h>
+
+#include "anim_internal.h"
+
+/* ---- materials (§9) --------------------------------------------------------------------- */
+
+static bool has(const char *s, const char *sub) { return strstr(s, sub) != NULL; }
+
+anim_material_kind anim_material_classify(const char *name, bool *cull_back) {
+  char n[128];
+  size_t len = 0;
+  for (; name && name[len] && name[len] != '.' && len + 1 < sizeof n; len++)
+    n[len] = (char)((name[len] >= 'A' && name[len] <= 'Z') ? name[len] + 32 : name[len]);
+  n[len] = 0;
+  bool one_sided = has(n, "_one_sided");
+  bool cull = one_sided;
+  anim_material_kind k;
+  if (strcmp(n, "entity") == 0 || strcmp(n, "entity_static") == 0) k = ANIM_MAT_OPAQUE, cull = true;
+  else if (strcmp(n, "entity_nocull") == 0) k = ANIM_MAT_OPAQUE_NOCULL;
+  else if (strcmp(n, "entity_emissive") == 0) k = ANIM_MAT_EMISSIVE, cull = true;
+  else if (has(n, "alphatest_change_color")) k = ANIM_MAT_ALPHATEST_CHANGE_COLOR;
+  else if (has(n, "beam") || has(n, "charged_creeper") || has(n, "breeze_wind") || has(n, "wither_boss_armor") ||
+           has(n, "additive"))
+    k = ANIM_MAT_ADDITIVE;
+  else if (has(n, "alphablend") || has(n, "ghost") || has(n, "spectator")) k = ANIM_MAT_ALPHABLEND;
+  else if (has(n, "emissive") || has(n, "spider") || has(n, "enderman") || has(n, "blaze") || has(n, "glow") ||
+           has(n, "eyes") || has(n, "phantom") || has(n, "magma") || has(n, "allay") ||
+           has(n, "warden_bioluminescent"))
+    k = ANIM_MAT_EMISSIVE_ALPHA;
+  else if (has(n, "change_color") || has(n, "sheep") || has(n, "armor_leather")) {
+    k = ANIM_MAT_CHANGE_COLOR;
+    cull = true; /* entity_change_color is culled (§9) */
+  } else if (has(n, "multitexture") || has(n, "horse") || has(n, "villager_v2") || has(n, "llama"))
+    k = ANIM_MAT_MULTITEXTURE;
+  else k = ANIM_MAT_ALPHATEST; /* safe default (§9) */
+  if (cull_back) *cull_back = cull;
+  return k;
+}
+
+static const char *const kind_names[ANIM_MAT_KINDS] = { /* ORDER ANIM_MATERIAL */
+    "opaque", "opaque_nocull", "alphatest", "alphablend", "emissive", "emissive_alpha", "change_color",
+    "alphatest_change_color", "multitexture", "additive"};
+
+const char *anim_material_kind_name(anim_material_kind k) {
+  return k >= 0 && k < ANIM_MAT_KINDS ? kind_names[k] : "?";
+}
+
+/* ---- resources --------------------------------------------------------------------------- */
+
+/* "Geometry.default" → "default" when the prefix matches (case-insensitive), else NULL. */
+static const char *resource_short(mol_value v, const char *prefix) {
+  if (v.kind != MOL_STR || !v.str) return NULL;
+  size_t pl = strlen(prefix);
+  if (strncasecmp(v.str, prefix, pl) != 0 || v.str[pl] != '.') return NULL;
+  return v.str + pl + 1;
+}
+
+static void warn_resource(anim_instance *I, const mol_program *p, const char *what, mol_value v) {
+  const char *src = p ? mol_program_source(p) : NULL;
+  anim_warn_once(I, (uint64_t)(uintptr_t)p * 13u + 5u, ANIM_W_MISSING_ANIM, "%s: %s '%s' from '%s' is not defined",
+                 I->entity->identifier, what, v.kind == MOL_STR && v.str ? v.str : "(not a resource)",
+                 src ? src : "?");
+}
+
+static int material_index(mr_arena *arena, anim_layer *L, int cap, const char *name) {
+  for (int i = 0; i < L->n_materials; i++)
+    if (strcmp(L->materials[i].name, name) == 0) return i;
+  if (L->n_materials >= cap) return 0;
+  anim_material *m = &L->materials[L->n_materials];
+  m->name = name;
+  m->kind = anim_material_classify(name, &m->cull_back);
+  (void)arena;
+  return L->n_materials++;
+}
+
+static const char *entity_default_material(const scn_entity *E) {
+  const char *m = anim_entity_material(E, "default");
+  if (!m && E->n_materials > 0) m = E->materials[0].material;
+  return m ? m : "entity_alphatest";
+}
+
+static float query_input(anim_instance *I, const char *name) {
+  int id = mol_symtab_find_query(I->syms, name);
+  return id >= 0 && id < I->n_q ? I->qval[id] : 0.0f;
+}
+
+static void rgba_eval(anim_instance *I, const scn_rgba_expr *e, float inout[4]) {
+  if (!e->present) return;
+  float r[4];
+  for (int c = 0; c < 4; c++) {
+    r[c] = anim_expr(I, &e->rgba[c], inout[c]);
+    if (!isfinite(r[c])) r[c] = inout[c];
+  }
+  memcpy(inout, r, sizeof r);
+}
+
+static int geo_slot(const scn_entity *E, const geo_model *g) {
+  for (int i = 0; i < E->n_geometries; i++)
+    if (E->geometries[i].model == g) return i;
+  return -1;
+}
+
+/* Fills the bones and locators of a layer from the posed geometry. */
+static bool layer_pose(anim_instance *I, mr_arena *arena, anim_layer *L, const float ms[3], int *posed_slot) {
+  const geo_model *g = L->geometry;
+  L->bones = MR_ARENA_NEW(arena, anim_bone, g->n_bones ? g->n_bones : 1);
+  L->locators = MR_ARENA_NEW(arena, anim_locator, g->n_locators ? g->n_locators : 1);
+  if (!L->bones || !L->locators) return false;
+  int slot = geo_slot(I->entity, g);
+  if (g->n_bones > I->max_bones) slot = -2; /* not one of the entity's geometries: rest pose */
+  if (slot != -2 && (*posed_slot != slot || slot < 0)) {
+    anim_pose_eval(I, slot, g, I->acc);
+    anim_pose_matrices(I, g, I->acc, ms, I->mats);
+    *posed_slot = slot;
+  }
+  mat4 S;
+  glm_mat4_identity(S);
+  S[0][0] = ms[0];
+  S[1][1] = ms[1];
+  S[2][2] = ms[2];
+  for (int i = 0; i < g->n_bones; i++) {
+    anim_bone *b = &L->bones[i];
+    mat4 F, W;
+    if (slot == -2) {
+      anim_acc rest;
+      anim_bone_rest_rotation(&g->bones[i], rest.rot);
+      memcpy(b->local_rotation, rest.rot, sizeof b->local_rotation);
+      b->local_scale[0] = b->local_scale[1] = b->local_scale[2] = 1.0f;
+      glm_mat4_identity(F);
+    } else {
+      memcpy(b->local_rotation, I->acc[i].rot, sizeof b->local_rotation);
+      memcpy(b->local_position, I->acc[i].pos, sizeof b->local_position);
+      memcpy(b->local_scale, I->acc[i].scl, sizeof b->local_scale);
+      memcpy(F, I->mats + 16 * i, sizeof F);
+    }
+    glm_mat4_mul(S, F, W);
+    memcpy(b->world, &W[0][0], sizeof b->world);
+  }
+  L->n_locators = g->n_locators;
+  for (int i = 0; i < g->n_locators; i++) L->locators[i].bone = -1;
+  for (int bi = 0; bi < g->n_bones; bi++) {
+    const geo_bone *gb = &g->bones[bi];
+    for (int k = 0; k < gb->n_locators; k++) {
+      int li = gb->first_locator + k;
+      if (li < 0 || li >= g->n_locators) continue;
+      const geo_locator *lo = &g->locators[li];
+      anim_locator *al = &L->locators[li];
+      al->name = lo->name;
+      al->bone = bi;
+      float o[3], r[3];
+      geo_point_to_b(lo->offset, o);
+      geo_rotation_to_b(lo->rotation, r);
+      mat4 M, W;
+      glm_translate_make(M, o);
+      glm_rotate_z(M, glm_rad(r[2]), M);
+      glm_rotate_y(M, glm_rad(r[1]), M);
+      glm_rotate_x(M, glm_rad(r[0]), M);
+      memcpy(W, L->bones[bi].world, sizeof W);
+      glm_mat4_mul(W, M, W);
+      memcpy(al->world, &W[0][0], sizeof al->world);
+    }
+  }
+  for (int i = 0; i < g->n_locators; i++)
+    if (L->locators[i].bone < 0) { /* a locator no bone lists: model space */
+      L->locators[i].name = g->locators[i].name;
+      mat4 M;
+      float o[3];
+      geo_point_to_b(g->locators[i].offset, o);
+      glm_translate_make(M, o);
+      glm_mat4_mul(S, M, M);
+      memcpy(L->locators[i].world, &M[0][0], sizeof L->locators[i].world);
+    }
+  return true;
+}
+
+static void layer_defaults(anim_layer *L) {
+  for (int c = 0; c < 4; c++) L->color[c] = 1.0f;
+  L->uv_scale[0] = L->uv_scale[1] = 1.0f;
+  L->light_multiplier = 1.0f;
+}
+
+/* Materials and visibility per bone from the rules (last match wins, §6). */
+static void layer_bones_rules(anim_instance *I, mr_arena *arena, anim_layer *L, const scn_render_controller *rc,
+                              int mat_cap) {
+  const geo_model *g = L->geometry;
+  const scn_entity *E = I->entity;
+  int nm = rc ? rc->n_materials : 0, nv = rc ? rc->n_part_visibility : 0;
+  int rule_mat[64];
+  for (int r = 0; r < nm && r < 64; r++) {
+    rule_mat[r] = -1;
+    mol_value v = anim_eval(I, rc->materials[r].expr);
+    const char *sn = resource_short(v, "material");
+    const char *name = sn ? anim_entity_material(E, sn) : NULL;
+    if (!name) {
+      warn_resource(I, rc->materials[r].expr, "material", v);
+      continue;
+    }
+    rule_mat[r] = material_index(arena, L, mat_cap, name);
+  }
+  int fallback = -1;
+  float rule_vis[64];
+  for (int r = 0; r < nv && r < 64; r++) {
+    float x = anim_eval_num(I, rc->part_visibility[r].expr, 1.0f);
+    rule_vis[r] = isfinite(x) ? x : 1.0f;
+  }
+  for (int i = 0; i < g->n_bones; i++) {
+    const geo_bone *gb = &g->bones[i];
+    int m = -1;
+    for (int r = 0; r < nm && r < 64; r++)
+      if (rule_mat[r] >= 0 && scn_pattern_match(rc->materials[r].pattern, gb->name)) m = rule_mat[r];
+    if (m < 0) {
+      if (fallback < 0) fallback = material_index(arena, L, mat_cap, entity_default_material(E));
+      m = fallback;
+    }
+    bool vis = true;
+    for (int r = 0; r < nv && r < 64; r++)
+      if (scn_pattern_match(rc->part_visibility[r].pattern, gb->name)) vis = rule_vis[r] != 0.0f;
+    L->bones[i].material = m;
+    L->bones[i].visible = vis && !gb->never_render;
+  }
+}
+
+bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const float ms[3]) {
+  const scn_entity *E = I->entity;
+  int n_rc = E->n_render_controllers;
+  out->layers = MR_ARENA_NEW(arena, anim_layer, n_rc > 0 ? n_rc : 1);
+  if (!out->layers) return false;
+  int posed_slot = -1000;
+  I->ev.ctrl_node = -1;
+  I->ev.anim_time = 0.0f;
+  bool hurt = query_input(I, "query.is_hurt") != 0.0f || query_input(I, "query.hurt_time") > 0.0f;
+  bool fire = query_input(I, "query.is_on_fire") != 0.0f || query_input(I, "query.is_onfire") != 0.0f;
+  if (n_rc == 0) { /* no render controller: the default resources, one layer */
+    anim_layer *L = &out->layers[0];
+    memset(L, 0, sizeof *L);
+    layer_defaults(L);
+    L->geometry = I->primary_geo >= 0 ? E->geometries[I->primary_geo].model : NULL;
+    if (!L->geometry) return true;
+    const scn_texture *t = anim_entity_texture(E, "default");
+    if (!t && E->n_textures > 0) t = E->textures[0].texture;
+    if (t) L->textures[L->n_textures++] = t;
+    L->materials = MR_ARENA_NEW(arena, anim_material, 1);
+    if (!L->materials || !layer_pose(I, arena, L, ms, &posed_slot)) return false;
+    memcpy(L->model_scale, ms, sizeof L->model_scale);
+    layer_bones_rules(I, arena, L, NULL, 1);
+    out->n_layers = 1;
+    return true;
+  }
+  for (int r = 0; r < n_rc; r++) {
+    const scn_rc_ref *ref = &E->render_controllers[r];
+    const scn_render_controller *rc = ref->rc;
+    if (!rc) continue;
+    I->mctx.arrays = rc->arrays;
+    I->mctx.n_arrays = rc->n_arrays;
+    if (ref->condition) {
+      float c = anim_eval_num(I, ref->condition, 0.0f);
+      if (!(c != 0.0f) || !isfinite(c)) continue;
+    }
+    anim_layer *L = &out->layers[out->n_layers];
+    memset(L, 0, sizeof *L);
+    layer_defaults(L);
+    L->rc = rc;
+    memcpy(L->model_scale, ms, sizeof L->model_scale);
+    mol_value gv = anim_eval(I, rc->geometry);
+    const char *gs = resource_short(gv, "geometry");
+    L->geometry = gs ? anim_entity_geometry(E, gs) : NULL;
+    if (!L->geometry) {
+      warn_resource(I, rc->geometry, "geometry", gv);
+      continue;
+    }
+    for (int t = 0; t < rc->n_textures && L->n_textures < 4; t++) {
+      mol_value tv = anim_eval(I, rc->textures[t]);
+      const char *ts = resource_short(tv, "texture");
+      const scn_texture *tex = ts ? anim_entity_texture(E, ts) : NULL;
+      if (!tex) warn_resource(I, rc->textures[t], "texture", tv);
+      L->textures[L->n_textures++] = tex; /* NULL keeps the slot numbering */
+    }
+    int mat_cap = (rc->n_materials < 64 ? rc->n_materials : 64) + 1;
+    L->materials = MR_ARENA_NEW(arena, anim_material, mat_cap);
+    if (!L->materials || !layer_pose(I, arena, L, ms, &posed_slot)) {
+      I->mctx.arrays = NULL;
+      I->mctx.n_arrays = 0;
+      return false;
+    }
+    layer_bones_rules(I, arena, L, rc, mat_cap);
+    rgba_eval(I, &rc->color, L->color);
+    float ov[4] = {0, 0, 0, 0};
+    if (hurt) {
+      float h[4] = {1.0f, 0.0f, 0.0f, 0.6f}; /* Java-like hurt tint [infer] (§6) */
+      rgba_eval(I, &rc->is_hurt_color, h);
+      memcpy(ov, h, sizeof ov);
+    }
+    if (fire) {
+      float fc[4] = {0, 0, 0, 0};
+      rgba_eval(I, &rc->on_fire_color, fc);
+      if (rc->on_fire_color.present) memcpy(ov, fc, sizeof ov);
+    }
+    rgba_eval(I, &rc->overlay_color, ov);
+    memcpy(L->overlay, ov, sizeof ov);
+    if (rc->has_uv_anim) {
+      for (int c = 0; c < 2; c++) {
+        float o = anim_expr(I, &rc->uv_offset[c], 0.0f), s = anim_expr(I, &rc->uv_scale[c], 1.0f);
+        L->uv_offset[c] = isfinite(o) ? o : 0.0f;
+        L->uv_scale[c] = isfinite(s) ? s : 1.0f;
+      }
+    }
+    L->ignore_lighting = rc->ignore_lighting;
+    float lm = anim_expr(I, &rc->light_color_multiplier, 1.0f);
+    L->light_multiplier = isfinite(lm) ? lm : 1.0f;
+    out->n_layers++;
+  }
+  I->mctx.arrays = NULL;
+  I->mctx.n_arrays = 0;
+  return true;
+}
+
+/* ---- bounds ----------------------------------------------------------------------------- */
+
+bool anim_frame_bounds(const anim_frame *f, float mn[3], float mx[3]) {
+  bool any = false;
+  for (int c = 0; c < 3; c++) mn[c] = INFINITY, mx[c] = -INFINITY;
+  mat4 E;
+  memcpy(E, f->entity_to_world, sizeof E);
+  for (int l = 0; l < f->n_layers; l++) {
+    const anim_layer *L = &f->layers[l];
+    const geo_model *g = L->geometry;
+    if (!g || !L->bones) continue;
+    for (int bi = 0; bi < g->n_bones; bi++) {
+      const geo_bone *b = &g->bones[bi];
+      if (!L->bones[bi].visible) continue;
+      mat4 W, M;
+      memcpy(W, L->bones[bi].world, sizeof W);
+      glm_mat4_mul(E, W, M);
+      for (int ci = 0; ci < b->n_cubes; ci++) {
+        const geo_cube *cu = &g->cubes[b->first_cube + ci];
+        for (int face = 0; face < GEO_FACES; face++) {
+          float pos[4][3], uv[4][2], nrm[3];
+          if (!geo_cube_face_b(g, b, cu, (geo_face_id)face, pos, uv, nrm)) continue;
+          for (int k = 0; k < 4; k++) {
+            vec4 p = {pos[k][0], pos[k][1], pos[k][2], 1.0f}, w;
+            glm_mat4_mulv(M, p, w);
+            for (int c = 0; c < 3; c++) {
+              if (!isfinite(w[c])) continue;
+              mn[c] = fminf(mn[c], w[c]);
+              mx[c] = fmaxf(mx[c], w[c]);
+              any = true;
+            }
+          }
+        }
+      }
+    }
+  }
+  if (!any)
+    for (int c = 0; c < 3; c++) mn[c] = mx[c] = 0.0f;
+  return any;
+}
