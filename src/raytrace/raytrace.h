@@ -1,0 +1,153 @@
+/* raytrace — turns per-frame poses and appearances (src/anim/) into images: posed mesh →
+ * Embree BVH (rebuilt or refit per frame) → path tracer or noise-free looks → float film +
+ * AOVs → EXR/PNG through img.h. Never evaluates Molang or animations; never prints. */
+#ifndef MR_RAYTRACE_H
+#define MR_RAYTRACE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "anim.h"
+#include "diag.h"
+#include "scenefile.h"
+
+/* Diagnostic codes of this module (5xxx). */
+enum {
+  RT_E_EMBREE = 5001,        /* an Embree error (device, build, out of memory) */
+  RT_E_OPTIONS = 5002,       /* impossible options: size, spp, depth, threads */
+  RT_E_ENV_MAP = 5003,       /* the environment map could not be read */
+  RT_E_OUTPUT = 5004,        /* an image or export file could not be written */
+  RT_W_NONFINITE = 5005,     /* non-finite samples were zeroed (count in the message) */
+  RT_E_FRAMES = 5006,        /* a --frames list that does not parse */
+  RT_W_EMPTY = 5007,         /* nothing visible to render or frame */
+  RT_E_PATTERN = 5008        /* an output pattern that does not make distinct names */
+};
+
+/* Looks. */
+typedef enum rt_look {
+  RT_LOOK_PATH = 0,          /* path tracing: NEE + MIS, the marketing look */
+  RT_LOOK_GAME               /* noise-free: fixed directional face shading, one ray per pixel */
+} rt_look;
+
+/* AOV bits (extra EXR layers). */
+enum {
+  RT_AOV_ALBEDO = 1 << 0,    /* "albedo": RGB base colour after tint/overlay, first hit */
+  RT_AOV_NORMAL = 1 << 1,    /* "normal": world shading normal, XYZ in −1..1, 0 on background */
+  RT_AOV_DEPTH = 1 << 2,     /* "depth": Z = distance along the camera axis in blocks, 0 = background */
+  RT_AOV_ID = 1 << 3,        /* "id": object = entity index + 1, bone = bone index + 1 (0 = none) */
+  RT_AOV_ALPHA = 1 << 4      /* "alpha": A (coverage) of the main image as its own layer */
+};
+
+/* Everything the renderer needs that is not per frame. rt_options_defaults fills it. */
+typedef struct rt_options {
+  int width, height;         /* pixels, 1..16384 each; default 512×512 */
+  int spp;                   /* samples per pixel, ≥ 1 (path look); default 64 */
+  int max_depth;             /* path vertices after the camera, ≥ 1; default 6 */
+  int rr_depth;              /* Russian roulette from this bounce on; default 3 */
+  float clamp;               /* firefly clamp on a sample's indirect radiance (0 = off) */
+  rt_look look;
+  unsigned seed;             /* sampling seed; default 0 */
+  int threads;               /* 0 = all cores */
+  unsigned aovs;             /* RT_AOV_* bits computed into the film */
+  float filter_radius;       /* tent filter radius in pixels, sampled by importance; default 1 */
+  float exposure;            /* stops, applied to RGB of the film */
+  bool ground;               /* a ground plane at the feet of the lowest entity; default true */
+  bool shadow_catcher;       /* ground transparent except for shadows; default true */
+  float ground_albedo[3];    /* default 0.8 grey */
+  bool background_visible;   /* camera rays that miss see the environment, alpha stays 0 */
+  /* Called from worker threads under the renderer's lock after each tile; may be NULL. */
+  void (*progress)(void *user, int tiles_done, int tiles_total);
+  void *progress_user;
+} rt_options;
+
+void rt_options_defaults(rt_options *o);
+/* Copies the render-settings block of a scene file into options (size, spp, depth, look,
+ * seed, clamp, ground, shadow catcher, exposure). */
+void rt_options_from_scene(rt_options *o, const scn_render_settings *s);
+
+/* A resolved pinhole / orthographic camera in world blocks. */
+typedef struct rt_camera {
+  scn_camera_kind kind;
+  float eye[3], forward[3], up[3], right[3]; /* orthonormal, right-handed: right = forward × up */
+  float fov_deg;             /* vertical, perspective */
+  float ortho_height;        /* blocks, orthographic */
+  float light_rot_deg;       /* turntable: lights turn with the camera (object spins under fixed lights) */
+} rt_camera;
+
+/* Places the camera for `frame`: turntable orbit (azimuth advances 360°/turntable_frames per
+ * frame around the bounds centre), elevation, distance; auto-framing fits the bounds sphere
+ * with `margin` of the view to spare. Without auto_frame, position/target are used. */
+void rt_camera_setup(const scn_camera *desc, int frame, const float bounds_min[3], const float bounds_max[3],
+                     float aspect, rt_camera *out);
+
+/* The float film a frame renders into. RGBA is premultiplied linear (alpha = coverage). */
+typedef struct rt_film {
+  int width, height;
+  unsigned aovs;
+  float *rgba;               /* 4 per pixel */
+  float *albedo, *normal;    /* 3 per pixel or NULL */
+  float *depth;              /* 1 per pixel or NULL */
+  float *id;                 /* 2 per pixel (object, bone) or NULL */
+} rt_film;
+
+bool rt_film_init(rt_film *f, int width, int height, unsigned aovs);
+void rt_film_fini(rt_film *f);
+
+/* Counters of the last rendered frame. */
+typedef struct rt_stats {
+  uint64_t camera_rays, bounce_rays, shadow_rays;
+  uint64_t nonfinite;        /* samples zeroed */
+  int n_quads, n_entities;
+  bool refit;                /* every entity BVH of this frame was refit, not rebuilt */
+  double build_seconds;      /* mesh + BVH of this frame */
+  double render_seconds;
+} rt_stats;
+
+typedef struct rt_renderer rt_renderer;
+
+/* Creates the Embree device, the static scene parts (ground, rect lights) and the lights
+ * (n_lights == 0: the default studio sky + soft key sun). Environment maps are read through
+ * img_read here; an env light with env_map NULL is the studio sky scaled by color·intensity,
+ * with env_map "" a uniform environment of color·intensity. Returns NULL after pushing errors (RT_E_OPTIONS, RT_E_ENV_MAP, RT_E_EMBREE). */
+rt_renderer *rt_renderer_create(const rt_options *opts, const scn_light *lights, int n_lights, mr_diags *diags);
+void rt_renderer_destroy(rt_renderer *r);
+
+/* Builds the posed mesh of every visible cube of every layer of each frame and commits it to
+ * the BVH (refit when an entity's topology is unchanged since the last frame). The frames
+ * (and their textures) are borrowed until the next begin/end. Returns false after pushing
+ * errors. `bounds` receives the posed world bounds (false from rt_renderer_bounds if empty). */
+bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, int n_entities, int frame,
+                             mr_diags *diags);
+bool rt_renderer_bounds(const rt_renderer *r, float min[3], float max[3]);
+
+/* Renders the committed frame into `film` (sized to the options). Bit-identical for any
+ * thread count: every sample's random numbers depend only on (seed, frame, pixel, sample
+ * index, dimension). Non-finite samples are zeroed, counted, and reported as one warning. */
+bool rt_renderer_render(rt_renderer *r, const rt_camera *cam, rt_film *film, mr_diags *diags);
+const rt_stats *rt_renderer_stats(const rt_renderer *r);
+
+/* Benchmark support: casts `n_rays` rays of the same mix the last render used (camera,
+ * bounce and shadow rays re-generated from the same camera and random sequence, without
+ * shading) through the same BVH, with the same threads. Returns rays per second. */
+double rt_renderer_bench_bare(rt_renderer *r, const rt_camera *cam, mr_diags *diags);
+
+/* ---- output ------------------------------------------------------------------------- */
+
+/* Writes the film: .exr = half RGBA + AOV layers (float depth/id) + metadata; .png = 8-bit
+ * sRGB, straight alpha. Atomic (img_write renames). False after pushing RT_E_OUTPUT. */
+bool rt_film_write(const rt_film *f, const char *path, int frame, float time, int spp, unsigned seed,
+                   const char *scene_hash, const char *look, mr_diags *diags);
+
+/* A frame list: "N", "A-B", "A-BxS", comma-separated lists of those ("10,20,30"). The result
+ * is malloc'd (free it). Returns false after pushing RT_E_FRAMES. */
+bool rt_frames_parse(const char *spec, int **frames, int *n_frames, mr_diags *diags);
+/* Expands the last run of '#' in `pattern` to the zero-padded frame number (a pattern
+ * without '#' gets ".NNNN" before its extension when `sequence` is true). */
+bool rt_pattern_expand(const char *pattern, int frame, bool sequence, char *out, size_t outsize);
+
+/* Writes the posed mesh of the committed frame as OBJ + MTL (+ one PNG per texture, next to
+ * the OBJ). Coordinates in world blocks. False after pushing RT_E_OUTPUT. */
+bool rt_renderer_export_obj(const rt_renderer *r, const char *obj_path, mr_diags *diags);
+
+#endif

@@ -1,0 +1,108 @@
+/* rt_export — the committed (posed) frame as Wavefront OBJ + MTL with one PNG per texture
+ * layer, world blocks, so other renderers can draw exactly the frame mobrender drew. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "img.h"
+#include "rt_internal.h"
+
+static const char *base_name(const char *p) {
+  const char *s = strrchr(p, '/');
+  return s ? s + 1 : p;
+}
+
+bool rt_renderer_export_obj(const rt_renderer *r, const char *obj_path, mr_diags *diags) {
+  mr_loc loc = {.file = obj_path};
+  size_t L = strlen(obj_path);
+  if (L < 5 || strcmp(obj_path + L - 4, ".obj") != 0) {
+    mr_error(diags, RT_E_OUTPUT, &loc, "export path must end in .obj");
+    return false;
+  }
+  char stem[4096], mtl[4200], tmp[4200];
+  if (L - 4 >= sizeof stem - 32) {
+    mr_error(diags, RT_E_OUTPUT, &loc, "export path too long");
+    return false;
+  }
+  memcpy(stem, obj_path, L - 4);
+  stem[L - 4] = 0;
+  snprintf(mtl, sizeof mtl, "%s.mtl", stem);
+  /* textures first, then MTL and OBJ under temporary names renamed at the end */
+  snprintf(tmp, sizeof tmp, "%s.mtl.tmp", stem);
+  FILE *fm = fopen(tmp, "w");
+  if (!fm) {
+    mr_error(diags, RT_E_OUTPUT, &loc, "cannot write %s", tmp);
+    return false;
+  }
+  fprintf(fm, "# mobrender posed frame %d\n", r->frame);
+  for (int si = 0; si < r->n_active; si++) {
+    const rt_slot *s = &r->slots[si];
+    if (!s->frame) continue;
+    for (int l = 0; l < s->frame->n_layers; l++) {
+      const anim_layer *la = &s->frame->layers[l];
+      fprintf(fm, "\nnewmtl e%d_l%d\nKd 1 1 1\nKs 0 0 0\nillum 1\n", si, l);
+      const scn_texture *t = la->n_textures > 0 ? la->textures[0] : NULL;
+      if (t && t->image.rgba) {
+        char png[4200], err[256] = "";
+        snprintf(png, sizeof png, "%s_e%d_l%d.png", stem, si, l);
+        static const char *const ch[] = {"R", "G", "B", "A"};
+        img_layer il = {.name = "", .nchannels = 4, .channel_names = ch, .data = t->image.rgba};
+        img_meta meta = {.frame = r->frame, .software = "mobrender " MR_RT_VERSION, .look = "texture"};
+        if (!img_write(png, t->image.width, t->image.height, &il, 1, &meta, NULL, err, sizeof err)) {
+          mr_error(diags, RT_E_OUTPUT, &loc, "cannot write texture %s: %s", png, err);
+          fclose(fm);
+          remove(tmp);
+          return false;
+        }
+        fprintf(fm, "map_Kd %s\nmap_d %s\n", base_name(png), base_name(png));
+      }
+    }
+  }
+  bool ok = fclose(fm) == 0;
+  char tmpo[4200];
+  snprintf(tmpo, sizeof tmpo, "%s.obj.tmp", stem);
+  FILE *fo = ok ? fopen(tmpo, "w") : NULL;
+  if (!fo) {
+    remove(tmp);
+    mr_error(diags, RT_E_OUTPUT, &loc, "cannot write %s", tmpo);
+    return false;
+  }
+  fprintf(fo, "# mobrender posed frame %d: %d entities, world blocks\nmtllib %s\n", r->frame, r->n_active,
+          base_name(mtl));
+  long vbase = 1, nbase = 1;
+  for (int si = 0; si < r->n_active; si++) {
+    const rt_slot *s = &r->slots[si];
+    fprintf(fo, "o entity%d\n", si);
+    int cur = -1;
+    for (int q = 0; q < s->n_quads; q++) {
+      const rt_quad *qd = &s->quads[q];
+      for (int k = 0; k < 4; k++) fprintf(fo, "v %.6f %.6f %.6f\n", s->verts[q * 4 + k][0], s->verts[q * 4 + k][1], s->verts[q * 4 + k][2]);
+      for (int k = 0; k < 4; k++) fprintf(fo, "vt %.6f %.6f\n", qd->uv[k][0], 1.0f - qd->uv[k][1]);
+      fprintf(fo, "vn %.6f %.6f %.6f\n", qd->n[0], qd->n[1], qd->n[2]);
+      if (qd->layer != cur) {
+        cur = qd->layer;
+        fprintf(fo, "usemtl e%d_l%d\n", si, cur);
+      }
+      /* corners are clockwise seen from outside: write them reversed for OBJ's CCW rule */
+      v3 c0 = v3_from(s->verts[q * 4]), c1 = v3_from(s->verts[q * 4 + 1]), c3 = v3_from(s->verts[q * 4 + 3]);
+      bool ccw = v3_dot(v3_cross(v3_sub(c1, c0), v3_sub(c3, c0)), v3_from(qd->n)) > 0;
+      long a = vbase;
+      if (ccw)
+        fprintf(fo, "f %ld/%ld/%ld %ld/%ld/%ld %ld/%ld/%ld %ld/%ld/%ld\n", a, a, nbase, a + 1, a + 1, nbase, a + 2, a + 2,
+                nbase, a + 3, a + 3, nbase);
+      else
+        fprintf(fo, "f %ld/%ld/%ld %ld/%ld/%ld %ld/%ld/%ld %ld/%ld/%ld\n", a, a, nbase, a + 3, a + 3, nbase, a + 2, a + 2,
+                nbase, a + 1, a + 1, nbase);
+      vbase += 4;
+      nbase += 1;
+    }
+  }
+  ok = fclose(fo) == 0;
+  if (!ok || rename(tmp, mtl) != 0 || rename(tmpo, obj_path) != 0) {
+    remove(tmp);
+    remove(tmpo);
+    mr_error(diags, RT_E_OUTPUT, &loc, "cannot write the export files");
+    return false;
+  }
+  return true;
+}

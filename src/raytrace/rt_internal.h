@@ -1,0 +1,172 @@
+/* rt_internal — data shared by the raytrace files: posed quads, per-entity Embree slots,
+ * lights, the sampler and small vector helpers. Not a public header. */
+#ifndef MR_RT_INTERNAL_H
+#define MR_RT_INTERNAL_H
+
+#include <embree3/rtcore.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdint.h>
+
+#include "raytrace.h"
+
+#ifndef MR_RT_VERSION
+#define MR_RT_VERSION "0.1.0"
+#endif
+
+#define RT_PI 3.14159265358979323846f
+#define RT_INV_PI 0.31830988618379067154f
+
+/* ---- vectors (tiny, inline; cglm is used for matrices) ---- */
+typedef struct v3 { float x, y, z; } v3;
+static inline v3 v3_make(float x, float y, float z) { v3 r = {x, y, z}; return r; }
+static inline v3 v3_add(v3 a, v3 b) { return v3_make(a.x + b.x, a.y + b.y, a.z + b.z); }
+static inline v3 v3_sub(v3 a, v3 b) { return v3_make(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline v3 v3_mul(v3 a, v3 b) { return v3_make(a.x * b.x, a.y * b.y, a.z * b.z); }
+static inline v3 v3_scale(v3 a, float s) { return v3_make(a.x * s, a.y * s, a.z * s); }
+static inline float v3_dot(v3 a, v3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline v3 v3_cross(v3 a, v3 b) {
+  return v3_make(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+static inline float v3_len(v3 a) { return sqrtf(v3_dot(a, a)); }
+static inline v3 v3_norm(v3 a) {
+  float l = v3_len(a);
+  return l > 0 ? v3_scale(a, 1.0f / l) : a;
+}
+static inline float v3_maxc(v3 a) { return fmaxf(a.x, fmaxf(a.y, a.z)); }
+static inline v3 v3_from(const float *f) { return v3_make(f[0], f[1], f[2]); }
+/* An orthonormal basis around n (Duff et al. 2017). */
+static inline void v3_basis(v3 n, v3 *t, v3 *b) {
+  float s = copysignf(1.0f, n.z), a = -1.0f / (s + n.z), c = n.x * n.y * a;
+  *t = v3_make(1.0f + s * n.x * n.x * a, s * c, -s * n.x);
+  *b = v3_make(c, s + n.y * n.y * a, -n.y);
+}
+
+/* ---- sampler: Owen-scrambled Sobol (0,2)-sequence per dimension pair (Burley 2020) ---- */
+uint32_t rt_hash(uint32_t x);
+uint32_t rt_hash_combine(uint32_t seed, uint32_t v);
+typedef struct rt_sampler {
+  uint32_t pixel_seed;       /* hash of (seed, frame, pixel) */
+  uint32_t index;            /* sample index */
+  uint32_t dim;              /* next dimension pair */
+} rt_sampler;
+void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, uint32_t index);
+void rt_sampler_2d(rt_sampler *s, float out[2]);
+float rt_sampler_1d(rt_sampler *s);
+
+/* ---- posed geometry ---- */
+enum {
+  RT_QF_CULL = 1 << 0,       /* one-sided: rejected when seen from behind (culled materials, planes) */
+  RT_QF_FILTER = 1 << 1,     /* needs the filter function (alpha or culling) */
+  RT_QF_PLANE = 1 << 2       /* face of a zero-thickness cube */
+};
+
+typedef struct rt_quad {
+  float uv[4][2];            /* corners (a,b) = (0,0),(1,0),(1,1),(0,1), normalised, uv_anim applied */
+  int32_t tex_min[2], tex_max[2]; /* texel rectangle of slot 0 (inclusive) for clamping */
+  float n[3];                /* world outward normal */
+  uint16_t layer;
+  int16_t bone;
+  uint8_t kind;              /* anim_material_kind */
+  uint8_t flags;
+} rt_quad;
+
+/* One entity: its own Embree scene (instanced into the top scene) with two geometries
+ * sharing the vertex and index buffers: quads [0, n_plain) need no filter, the rest do. */
+typedef struct rt_slot {
+  RTCScene scene;
+  RTCGeometry geom[2];       /* plain, filtered (NULL when empty) */
+  unsigned geom_id[2];
+  RTCGeometry instance;
+  unsigned inst_id;
+  float (*verts)[4];         /* 4 per quad, world blocks */
+  uint32_t (*tris)[3];       /* 2 per quad */
+  rt_quad *quads;
+  int cap;                   /* capacity in quads (grow-only: no malloc per cube or frame) */
+  int n_quads, n_plain;
+  int built_quads, built_plain; /* topology of the last commit, for refit */
+  const anim_frame *frame;
+  struct rt_renderer *r;
+  int index;
+} rt_slot;
+
+/* ---- lights ---- */
+typedef struct rt_env {
+  int w, h;
+  float *rgb;                /* w·h·3, lat-long: u = φ/2π, v = θ/π from +Y */
+  float *cdf_rows;           /* h+1 marginal */
+  float *cdf_cols;           /* h·(w+1) conditional */
+  float total;               /* integral weight (for pdf) */
+  float rot_deg;
+} rt_env;
+
+typedef struct rt_light {
+  scn_light_kind kind;
+  v3 radiance;               /* colour · intensity (sun: radiance in the cone) */
+  v3 dir;                    /* sun: towards the light */
+  float cos_max;             /* sun cone */
+  v3 p, u, v, n;             /* rect: corner, edges, normal */
+  float area;
+  rt_env env;                /* env */
+  unsigned geom_id;          /* rect: geometry in the top scene */
+} rt_light;
+
+typedef struct rt_thread_stats {
+  uint64_t camera_rays, bounce_rays, shadow_rays, nonfinite;
+  char pad[64];
+} rt_thread_stats;
+
+struct rt_renderer {
+  rt_options o;
+  RTCDevice device;
+  RTCScene top;
+  mr_diags *diags;           /* where the Embree error callback pushes (set per call) */
+  pthread_mutex_t diag_lock;
+  int embree_errors;
+  unsigned ground_id;
+  bool has_ground;
+  rt_light *lights;
+  int n_lights;
+  rt_slot *slots;
+  int n_slots, cap_slots, n_active;
+  int *inst_map;             /* top-scene geometry id → slot index (−1 = not an entity) */
+  int inst_map_n;
+  int frame;
+  float bmin[3], bmax[3];
+  bool has_bounds;
+  rt_stats stats;
+  int threads;
+};
+
+/* rt_scene.c */
+void rt_embree_error(void *user, enum RTCError code, const char *str);
+/* rt_mesh.c: fills slot quads/verts from a frame; returns false on out-of-memory. */
+bool rt_mesh_build(rt_slot *s, const anim_frame *f);
+/* rt_light.c */
+bool rt_lights_create(rt_renderer *r, const scn_light *lights, int n, mr_diags *diags);
+void rt_lights_destroy(rt_renderer *r);
+v3 rt_env_eval(const rt_env *e, v3 dir, float rot_deg);
+float rt_env_pdf(const rt_env *e, v3 dir, float rot_deg);
+v3 rt_env_sample(const rt_env *e, const float u[2], float rot_deg, v3 *dir, float *pdf);
+/* rt_shade.c: texel fetch of a layer's texture slot (nearest), RGBA linear straight. */
+void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
+              float out[4]);
+/* Alpha of slot 0 at a hit (for the filter). */
+float rt_quad_alpha(const rt_slot *s, const rt_quad *q, float bu, float bv, int tri);
+void rt_quad_uv(const rt_quad *q, int tri, float bu, float bv, float uv[2]);
+/* rt_render.c */
+void rt_render_threads(rt_renderer *r, void *(*fn)(void *), void *job);
+/* rt_camera.c: a camera ray through film position (sx, sy) in pixels. */
+void rt_camera_ray(const rt_camera *c, int w, int h, float sx, float sy, v3 *o, v3 *d);
+v3 rt_rot_y(v3 d, float deg);
+
+/* Intersection context carrying the per-ray random seed and ray kind for filters. */
+enum { RT_RAY_CAMERA = 0, RT_RAY_BOUNCE, RT_RAY_SHADOW, RT_RAY_GAME };
+typedef struct rt_ctx {
+  struct RTCIntersectContext ctx;
+  uint32_t seed;
+  int kind;
+  const rt_renderer *r;
+} rt_ctx;
+
+#endif

@@ -1,0 +1,174 @@
+/* rt_mesh — per-frame mesh building: every visible cube face of every visible bone of every
+ * layer of one entity, posed by entity_to_world · bone world matrix, into shared quad
+ * buffers (grow-only per entity slot, so no allocation per cube or per frame once warm). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "geometry.h"
+#include "rt_internal.h"
+
+static void mat_mul(const float a[16], const float b[16], float out[16]) {
+  float r[16];
+  for (int c = 0; c < 4; c++)
+    for (int rr = 0; rr < 4; rr++) {
+      float s = 0;
+      for (int k = 0; k < 4; k++) s += a[k * 4 + rr] * b[c * 4 + k];
+      r[c * 4 + rr] = s;
+    }
+  memcpy(out, r, sizeof r);
+}
+
+static v3 xform_point(const float m[16], const float p[3]) {
+  return v3_make(m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12], m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13],
+                 m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]);
+}
+static v3 xform_dir(const float m[16], const float d[3]) {
+  return v3_make(m[0] * d[0] + m[4] * d[1] + m[8] * d[2], m[1] * d[0] + m[5] * d[1] + m[9] * d[2],
+                 m[2] * d[0] + m[6] * d[1] + m[10] * d[2]);
+}
+
+static bool kind_needs_alpha(int kind) {
+  return kind == ANIM_MAT_ALPHATEST || kind == ANIM_MAT_ALPHATEST_CHANGE_COLOR || kind == ANIM_MAT_MULTITEXTURE ||
+         kind == ANIM_MAT_EMISSIVE_ALPHA || kind == ANIM_MAT_ALPHABLEND || kind == ANIM_MAT_ADDITIVE;
+}
+
+/* True when every texel of the rectangle passes the kind's alpha rule, so the face can go
+ * into the unfiltered geometry (most vanilla faces: their texels are all opaque). */
+static bool rect_all_pass(const scn_texture *t, const rt_quad *q) {
+  if (!t || !t->image.rgba) return true;
+  int k = q->kind;
+  if (k == ANIM_MAT_ADDITIVE) return false;
+  float thr = k == ANIM_MAT_EMISSIVE_ALPHA ? 0.5f / 255.0f : k == ANIM_MAT_ALPHABLEND ? 0.999f : 0.5f;
+  int w = t->image.width, h = t->image.height;
+  for (int y = q->tex_min[1]; y <= q->tex_max[1]; y++) {
+    int yy = ((y % h) + h) % h;
+    for (int x = q->tex_min[0]; x <= q->tex_max[0]; x++) {
+      int xx = ((x % w) + w) % w;
+      if (t->image.rgba[((size_t)yy * w + xx) * 4 + 3] < thr) return false;
+    }
+  }
+  return true;
+}
+
+static bool slot_reserve(rt_slot *s, int n) {
+  if (n <= s->cap) return true;
+  int cap = s->cap ? s->cap : 64;
+  while (cap < n) cap *= 2;
+  void *v = realloc(s->verts, sizeof(float[4]) * 4 * (size_t)cap);
+  if (!v) return false;
+  s->verts = v;
+  void *t = realloc(s->tris, sizeof(uint32_t[3]) * 2 * (size_t)cap);
+  if (!t) return false;
+  s->tris = t;
+  void *q = realloc(s->quads, sizeof(rt_quad) * (size_t)cap);
+  if (!q) return false;
+  s->quads = q;
+  /* indices never change for a given quad: (4q,4q+1,4q+2), (4q,4q+2,4q+3) */
+  for (int i = s->cap; i < cap; i++) {
+    uint32_t b = (uint32_t)i * 4;
+    s->tris[2 * i][0] = b, s->tris[2 * i][1] = b + 1, s->tris[2 * i][2] = b + 2;
+    s->tris[2 * i + 1][0] = b, s->tris[2 * i + 1][1] = b + 2, s->tris[2 * i + 1][2] = b + 3;
+  }
+  s->cap = cap;
+  return true;
+}
+
+static void put_quad(rt_slot *s, int at, const rt_quad *q, const v3 c[4]) {
+  s->quads[at] = *q;
+  for (int k = 0; k < 4; k++) {
+    s->verts[at * 4 + k][0] = c[k].x, s->verts[at * 4 + k][1] = c[k].y, s->verts[at * 4 + k][2] = c[k].z;
+    s->verts[at * 4 + k][3] = 0;
+  }
+}
+
+bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
+  /* upper bound: 6 faces per cube of every visible bone */
+  int ub = 0;
+  for (int l = 0; l < f->n_layers; l++) {
+    const anim_layer *L = &f->layers[l];
+    if (!L->geometry || !L->bones) continue;
+    for (int b = 0; b < L->geometry->n_bones; b++)
+      if (L->bones[b].visible) ub += 6 * L->geometry->bones[b].n_cubes;
+  }
+  s->frame = f;
+  s->n_quads = s->n_plain = 0;
+  if (!slot_reserve(s, ub > 0 ? ub : 1)) return false;
+  int np = 0, nf = 0; /* plain from the front, filtered from the back of [0, ub) */
+  for (int l = 0; l < f->n_layers; l++) {
+    const anim_layer *L = &f->layers[l];
+    const geo_model *g = L->geometry;
+    if (!g || !L->bones) continue;
+    const scn_texture *tex0 = L->n_textures > 0 ? L->textures[0] : NULL;
+    int tw = tex0 && tex0->image.rgba ? tex0->image.width : 1, th = tex0 && tex0->image.rgba ? tex0->image.height : 1;
+    for (int b = 0; b < g->n_bones; b++) {
+      const anim_bone *ab = &L->bones[b];
+      const geo_bone *gb = &g->bones[b];
+      if (!ab->visible || gb->n_cubes == 0) continue;
+      float m[16];
+      mat_mul(f->entity_to_world, ab->world, m);
+      int kind = ANIM_MAT_ALPHATEST;
+      if (ab->material >= 0 && ab->material < L->n_materials) kind = (int)L->materials[ab->material].kind;
+      if (kind < 0 || kind >= ANIM_MAT_KINDS) kind = ANIM_MAT_ALPHATEST;
+      for (int ci = gb->first_cube; ci < gb->first_cube + gb->n_cubes; ci++) {
+        const geo_cube *c = &g->cubes[ci];
+        bool plane = false;
+        for (int k = 0; k < 3; k++)
+          if (c->size[k] + 2 * c->inflate <= 1e-6f) plane = true;
+        for (int fi = 0; fi < GEO_FACES; fi++) {
+          float pos[4][3], uv[4][2], nb[3];
+          if (!geo_cube_face_b(g, gb, c, (geo_face_id)fi, pos, uv, nb)) continue;
+          v3 cw[4];
+          for (int k = 0; k < 4; k++) cw[k] = xform_point(m, pos[k]);
+          v3 gn = v3_cross(v3_sub(cw[1], cw[0]), v3_sub(cw[3], cw[0]));
+          float len = v3_len(gn);
+          if (!(len > 1e-12f)) continue; /* zero-area face (the thin sides of a plane) */
+          gn = v3_scale(gn, 1.0f / len);
+          if (v3_dot(gn, xform_dir(m, nb)) < 0) gn = v3_scale(gn, -1.0f);
+          rt_quad q;
+          memset(&q, 0, sizeof q);
+          float umin = 1e30f, umax = -1e30f, vmin = 1e30f, vmax = -1e30f;
+          for (int k = 0; k < 4; k++) {
+            q.uv[k][0] = uv[k][0] * L->uv_scale[0] + L->uv_offset[0];
+            q.uv[k][1] = uv[k][1] * L->uv_scale[1] + L->uv_offset[1];
+            umin = fminf(umin, q.uv[k][0]), umax = fmaxf(umax, q.uv[k][0]);
+            vmin = fminf(vmin, q.uv[k][1]), vmax = fmaxf(vmax, q.uv[k][1]);
+          }
+          q.tex_min[0] = (int32_t)floorf(umin * tw + 1e-3f);
+          q.tex_max[0] = (int32_t)ceilf(umax * tw - 1e-3f) - 1;
+          q.tex_min[1] = (int32_t)floorf(vmin * th + 1e-3f);
+          q.tex_max[1] = (int32_t)ceilf(vmax * th - 1e-3f) - 1;
+          if (q.tex_max[0] < q.tex_min[0]) q.tex_max[0] = q.tex_min[0];
+          if (q.tex_max[1] < q.tex_min[1]) q.tex_max[1] = q.tex_min[1];
+          q.n[0] = gn.x, q.n[1] = gn.y, q.n[2] = gn.z;
+          q.layer = (uint16_t)l;
+          q.bone = (int16_t)b;
+          q.kind = (uint8_t)kind;
+          if (plane) q.flags |= RT_QF_CULL | RT_QF_PLANE;
+          bool filt = plane || (kind_needs_alpha(kind) && !rect_all_pass(tex0, &q));
+          if (filt) q.flags |= RT_QF_FILTER;
+          if (filt) put_quad(s, ub - 1 - nf++, &q, cw);
+          else put_quad(s, np++, &q, cw);
+        }
+      }
+    }
+  }
+  /* the filtered block sits reversed at [ub-nf, ub): reverse it in place, then move it down
+   * to [np, np+nf) (destination never after source), keeping build order */
+  for (int i = 0, j = nf - 1; i < j; i++, j--) {
+    int a = ub - nf + i, b = ub - nf + j;
+    rt_quad tq = s->quads[a];
+    s->quads[a] = s->quads[b];
+    s->quads[b] = tq;
+    float tv[4][4];
+    memcpy(tv, s->verts[a * 4], sizeof tv);
+    memcpy(s->verts[a * 4], s->verts[b * 4], sizeof tv);
+    memcpy(s->verts[b * 4], tv, sizeof tv);
+  }
+  if (nf && ub - nf != np) {
+    memmove(&s->quads[np], &s->quads[ub - nf], sizeof(rt_quad) * (size_t)nf);
+    memmove(s->verts[np * 4], s->verts[(ub - nf) * 4], sizeof(float[4]) * 4 * (size_t)nf);
+  }
+  s->n_plain = np;
+  s->n_quads = np + nf;
+  return true;
+}

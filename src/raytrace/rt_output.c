@@ -1,0 +1,151 @@
+/* rt_output — film to files through img_write (EXR: half premultiplied RGBA + AOV layers +
+ * metadata; PNG: straight alpha), frame lists ("1-120x2", "10,20,30") and output patterns. */
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "img.h"
+#include "rt_internal.h"
+
+static bool has_ext(const char *path, const char *ext) {
+  const char *e = strrchr(path, '.');
+  return e && strcasecmp(e, ext) == 0;
+}
+
+bool rt_film_write(const rt_film *f, const char *path, int frame, float time, int spp, unsigned seed,
+                   const char *scene_hash, const char *look, mr_diags *diags) {
+  img_meta meta = {.frame = frame, .time = time, .spp = spp, .seed = seed, .scene_hash = scene_hash,
+                   .software = "mobrender " MR_RT_VERSION, .look = look};
+  char err[512] = "";
+  mr_loc loc = {.file = path};
+  size_t n = (size_t)f->width * f->height;
+  bool ok;
+  if (has_ext(path, ".png")) {
+    float *straight = malloc(n * 4 * sizeof(float));
+    if (!straight) {
+      mr_error(diags, RT_E_OUTPUT, &loc, "out of memory writing the image");
+      return false;
+    }
+    for (size_t i = 0; i < n; i++) {
+      float a = f->rgba[i * 4 + 3];
+      for (int k = 0; k < 3; k++) straight[i * 4 + k] = a > 0 ? f->rgba[i * 4 + k] / a : 0;
+      straight[i * 4 + 3] = a;
+    }
+    static const char *const rgba[] = {"R", "G", "B", "A"};
+    img_layer main = {.name = "", .nchannels = 4, .channel_names = rgba, .data = straight, .full_float = false};
+    ok = img_write(path, f->width, f->height, &main, 1, &meta, NULL, err, sizeof err);
+    free(straight);
+  } else if (has_ext(path, ".exr")) {
+    static const char *const rgba[] = {"R", "G", "B", "A"}, *const rgb[] = {"R", "G", "B"},
+                             *const xyz[] = {"X", "Y", "Z"}, *const z[] = {"Z"}, *const ids[] = {"object", "bone"},
+                             *const a1[] = {"A"};
+    img_layer layers[6];
+    int nl = 0;
+    layers[nl++] = (img_layer){.name = "", .nchannels = 4, .channel_names = rgba, .data = f->rgba};
+    if (f->albedo) layers[nl++] = (img_layer){.name = "albedo", .nchannels = 3, .channel_names = rgb, .data = f->albedo};
+    if (f->normal) layers[nl++] = (img_layer){.name = "normal", .nchannels = 3, .channel_names = xyz, .data = f->normal};
+    if (f->depth)
+      layers[nl++] = (img_layer){.name = "depth", .nchannels = 1, .channel_names = z, .data = f->depth, .full_float = true};
+    if (f->id)
+      layers[nl++] = (img_layer){.name = "id", .nchannels = 2, .channel_names = ids, .data = f->id, .full_float = true};
+    float *alpha = NULL;
+    if (f->aovs & RT_AOV_ALPHA) {
+      alpha = malloc(n * sizeof(float));
+      if (alpha) {
+        for (size_t i = 0; i < n; i++) alpha[i] = f->rgba[i * 4 + 3];
+        layers[nl++] = (img_layer){.name = "alpha", .nchannels = 1, .channel_names = a1, .data = alpha};
+      }
+    }
+    ok = img_write(path, f->width, f->height, layers, nl, &meta, "zip", err, sizeof err);
+    free(alpha);
+  } else {
+    mr_error(diags, RT_E_OUTPUT, &loc, "unknown image type (use .exr or .png)");
+    return false;
+  }
+  if (!ok) mr_error(diags, RT_E_OUTPUT, &loc, "cannot write image: %s", err[0] ? err : "unknown error");
+  return ok;
+}
+
+static bool parse_int(const char **p, long *out) {
+  const char *s = *p;
+  if (!isdigit((unsigned char)*s) && *s != '-') return false;
+  char *end;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (end == s || errno || v < -1000000000L || v > 1000000000L) return false;
+  *p = end;
+  *out = v;
+  return true;
+}
+
+bool rt_frames_parse(const char *spec, int **frames, int *n_frames, mr_diags *diags) {
+  *frames = NULL;
+  *n_frames = 0;
+  int cap = 0, n = 0;
+  int *out = NULL;
+  const char *p = spec ? spec : "";
+  if (!*p) goto bad;
+  for (;;) {
+    while (*p == ' ') p++;
+    long a, b, step = 1;
+    if (!parse_int(&p, &a)) goto bad;
+    b = a;
+    if (*p == '-' && p[1] && (isdigit((unsigned char)p[1]) || p[1] == '-')) {
+      p++;
+      if (!parse_int(&p, &b)) goto bad;
+      if (*p == 'x') {
+        p++;
+        if (!parse_int(&p, &step) || step < 1) goto bad;
+      }
+    }
+    if (b < a || (b - a) / step > 10000000L) goto bad;
+    for (long f = a; f <= b; f += step) {
+      if (n == cap) {
+        cap = cap ? cap * 2 : 16;
+        int *nn = realloc(out, sizeof(int) * (size_t)cap);
+        if (!nn) goto bad;
+        out = nn;
+      }
+      out[n++] = (int)f;
+    }
+    while (*p == ' ') p++;
+    if (*p == ',') {
+      p++;
+      continue;
+    }
+    if (*p == 0) break;
+    goto bad;
+  }
+  *frames = out;
+  *n_frames = n;
+  return true;
+bad:
+  free(out);
+  mr_error(diags, RT_E_FRAMES, NULL, "frame list '%s' does not parse (expected N, A-B, A-BxSTEP, or a comma list)",
+           spec ? spec : "");
+  return false;
+}
+
+bool rt_pattern_expand(const char *pattern, int frame, bool sequence, char *out, size_t outsize) {
+  const char *last = NULL;
+  for (const char *q = pattern; *q; q++)
+    if (*q == '#' && (q == pattern || q[-1] != '#')) last = q;
+  int w = 0;
+  if (last)
+    while (last[w] == '#') w++;
+  int r;
+  if (last) {
+    r = snprintf(out, outsize, "%.*s%0*d%s", (int)(last - pattern), pattern, w, frame, last + w);
+  } else if (sequence) {
+    const char *dot = strrchr(pattern, '.'), *slash = strrchr(pattern, '/');
+    if (!dot || (slash && dot < slash)) dot = pattern + strlen(pattern);
+    r = snprintf(out, outsize, "%.*s.%04d%s", (int)(dot - pattern), pattern, frame, dot);
+  } else {
+    r = snprintf(out, outsize, "%s", pattern);
+  }
+  return r >= 0 && (size_t)r < outsize;
+}

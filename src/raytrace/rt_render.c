@@ -1,0 +1,581 @@
+/* rt_render — the integrators and the film: a unidirectional path tracer with next-event
+ * estimation and MIS (power heuristic), Russian roulette, firefly clamp and non-finite
+ * rejection; the noise-free `game` look and AOV pass; tiles over pthreads, every pixel
+ * computed from its own sample sequence so any thread count gives the same bytes. */
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "rt_shade.h"
+
+#define TILE 16
+
+typedef struct rt_hit {
+  int what; /* 0 miss, 1 entity, 2 ground, 3 rect light */
+  const rt_slot *slot;
+  const rt_quad *quad;
+  int qi, tri, light;
+  float t, u, v;
+} rt_hit;
+
+static void ctx_init(rt_ctx *c, const rt_renderer *r, int kind, uint32_t seed) {
+  rtcInitIntersectContext(&c->ctx);
+  c->kind = kind;
+  c->seed = seed;
+  c->r = r;
+}
+
+static void trace(const rt_renderer *r, rt_ctx *c, v3 o, v3 d, float tnear, rt_hit *h) {
+  struct RTCRayHit rh;
+  rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+  rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+  rh.ray.tnear = tnear, rh.ray.tfar = INFINITY, rh.ray.time = 0, rh.ray.mask = 0xFFFFFFFFu, rh.ray.id = 0,
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(r->top, &c->ctx, &rh);
+  memset(h, 0, sizeof *h);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
+  h->t = rh.ray.tfar, h->u = rh.hit.u, h->v = rh.hit.v;
+  unsigned inst = rh.hit.instID[0];
+  if (inst != RTC_INVALID_GEOMETRY_ID) {
+    int si = (int)inst < r->inst_map_n ? r->inst_map[inst] : -1;
+    if (si < 0) return;
+    const rt_slot *s = &r->slots[si];
+    int qi = (int)(rh.hit.primID >> 1) + (rh.hit.geomID == s->geom_id[1] ? s->n_plain : 0);
+    if (qi >= s->n_quads) return;
+    h->what = 1, h->slot = s, h->qi = qi, h->quad = &s->quads[qi], h->tri = (int)(rh.hit.primID & 1);
+    return;
+  }
+  if (rh.hit.geomID == r->ground_id) {
+    h->what = 2;
+    return;
+  }
+  for (int i = 0; i < r->n_lights; i++)
+    if (r->lights[i].kind == SCN_LIGHT_RECT && r->lights[i].geom_id == rh.hit.geomID) {
+      h->what = 3, h->light = i;
+      return;
+    }
+}
+
+static bool occluded(const rt_renderer *r, rt_ctx *c, v3 o, v3 d, float tfar) {
+  struct RTCRay ray;
+  ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
+  ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
+  ray.tnear = 0, ray.tfar = tfar, ray.time = 0, ray.mask = 0xFFFFFFFFu, ray.id = 0, ray.flags = 0;
+  rtcOccluded1(r->top, &c->ctx, &ray);
+  return ray.tfar < 0;
+}
+
+static float face_shade(v3 n) {
+  /* the game's fixed directional face shading: top 1.0, z sides 0.8, x sides 0.6, bottom 0.5 */
+  return n.x * n.x * 0.6f + n.z * n.z * 0.8f + n.y * n.y * (n.y > 0 ? 1.0f : 0.5f);
+}
+
+static v3 offset_origin(v3 p, v3 n, v3 d) {
+  float eps = 1e-4f * (1.0f + fmaxf(fabsf(p.x), fmaxf(fabsf(p.y), fabsf(p.z))));
+  return v3_add(p, v3_scale(n, v3_dot(n, d) > 0 ? eps : -eps));
+}
+
+/* ---- lights for NEE and MIS ---- */
+
+static float mis(float a, float b) { return a * a / (a * a + b * b); }
+
+/* Samples light `li`: direction, radiance, solid-angle pdf (without selection), distance. */
+static bool light_sample(const rt_renderer *r, const rt_camera *cam, int li, v3 p, const float u[2], v3 *wi, v3 *Le,
+                         float *pdf, float *dist) {
+  const rt_light *L = &r->lights[li];
+  if (L->kind == SCN_LIGHT_ENV) {
+    *Le = rt_env_sample(&L->env, u, cam->light_rot_deg, wi, pdf);
+    *dist = INFINITY;
+    return *pdf > 0;
+  }
+  if (L->kind == SCN_LIGHT_SUN) {
+    float ct = 1.0f - u[0] * (1.0f - L->cos_max), st = sqrtf(fmaxf(0, 1 - ct * ct)), ph = 2 * RT_PI * u[1];
+    v3 axis = rt_rot_y(L->dir, cam->light_rot_deg), t, b;
+    v3_basis(axis, &t, &b);
+    *wi = v3_add(v3_add(v3_scale(t, st * cosf(ph)), v3_scale(b, st * sinf(ph))), v3_scale(axis, ct));
+    *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
+    *Le = L->radiance;
+    *dist = INFINITY;
+    return true;
+  }
+  v3 q = v3_add(L->p, v3_add(v3_scale(L->u, u[0]), v3_scale(L->v, u[1])));
+  v3 dv = v3_sub(q, p);
+  float d2 = v3_dot(dv, dv), d = sqrtf(d2);
+  if (!(d > 1e-6f)) return false;
+  *wi = v3_scale(dv, 1.0f / d);
+  float cl = -v3_dot(*wi, L->n);
+  if (cl <= 0) return false;
+  *pdf = d2 / (L->area * cl);
+  *Le = L->radiance;
+  *dist = d * (1.0f - 1e-4f);
+  return true;
+}
+
+/* Radiance of the environment and suns along an escaping ray, MIS-weighted against the
+ * BSDF pdf (bsdf_pdf = 0: no weighting, e.g. camera rays). */
+static v3 escaped(const rt_renderer *r, const rt_camera *cam, v3 d, float bsdf_pdf, float sel) {
+  v3 L = v3_make(0, 0, 0);
+  for (int i = 0; i < r->n_lights; i++) {
+    const rt_light *l = &r->lights[i];
+    if (l->kind == SCN_LIGHT_ENV) {
+      v3 e = rt_env_eval(&l->env, d, cam->light_rot_deg);
+      float w = bsdf_pdf > 0 ? mis(bsdf_pdf, sel * rt_env_pdf(&l->env, d, cam->light_rot_deg)) : 1.0f;
+      L = v3_add(L, v3_scale(e, w));
+    } else if (l->kind == SCN_LIGHT_SUN) {
+      v3 axis = rt_rot_y(l->dir, cam->light_rot_deg);
+      if (v3_dot(d, axis) >= l->cos_max) {
+        float pl = sel / (2.0f * RT_PI * (1.0f - l->cos_max));
+        float w = bsdf_pdf > 0 ? mis(bsdf_pdf, pl) : 1.0f;
+        L = v3_add(L, v3_scale(l->radiance, w));
+      }
+    }
+  }
+  return L;
+}
+
+typedef struct px_acc {
+  double rgb[3], cov;
+  double catch_n, catch_u, catch_o;
+} px_acc;
+
+static v3 clamp_c(v3 c, float m) {
+  float x = v3_maxc(c);
+  return m > 0 && x > m ? v3_scale(c, m / x) : c;
+}
+
+static float tent(float u, float rad) {
+  return u < 0.5f ? rad * (sqrtf(2.0f * u) - 1.0f) : rad * (1.0f - sqrtf(2.0f - 2.0f * u));
+}
+
+typedef struct rt_job {
+  rt_renderer *r;
+  const rt_camera *cam;
+  rt_film *film;
+  int tiles_x, tiles_y, n_tiles;
+  atomic_int next;
+  int done;
+  rt_thread_stats *ts;
+  atomic_int tid;
+  pthread_mutex_t lock;
+  bool bare;                 /* benchmark: trace the same ray mix without shading */
+} rt_job;
+
+static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t si, px_acc *acc) {
+  const rt_renderer *r = J->r;
+  const rt_options *o = &r->o;
+  const rt_camera *cam = J->cam;
+  rt_sampler s;
+  rt_sampler_start(&s, o->seed, r->frame, px, py, si);
+  float u2[2];
+  rt_sampler_2d(&s, u2);
+  float sx = px + 0.5f + tent(u2[0], o->filter_radius), sy = py + 0.5f + tent(u2[1], o->filter_radius);
+  v3 org, dir;
+  rt_camera_ray(cam, o->width, o->height, sx, sy, &org, &dir);
+  v3 L = v3_make(0, 0, 0), beta = v3_make(1, 1, 1);
+  float cov = 0, prev_pdf = 0, tnear = 0;
+  int nl = r->n_lights;
+  float sel = nl > 0 ? 1.0f / nl : 0;
+  rt_ctx c;
+  for (int depth = 0;; depth++) {
+    ctx_init(&c, r, depth == 0 ? RT_RAY_CAMERA : RT_RAY_BOUNCE, rt_hash_combine(s.pixel_seed ^ si, (uint32_t)depth));
+    rt_hit h;
+    trace(r, &c, org, dir, tnear, &h);
+    tnear = 0;
+    if (depth == 0) st->camera_rays++;
+    else st->bounce_rays++;
+    if (h.what == 0) {
+      if (depth == 0) {
+        if (o->background_visible) L = escaped(r, cam, dir, 0, sel);
+      } else {
+        L = v3_add(L, clamp_c(v3_mul(beta, escaped(r, cam, dir, prev_pdf, sel)), depth >= 1 ? o->clamp : 0));
+      }
+      break;
+    }
+    v3 p = v3_add(org, v3_scale(dir, h.t));
+    if (h.what == 3) {
+      const rt_light *l = &r->lights[h.light];
+      if (v3_dot(dir, l->n) < 0) {
+        float w = 1.0f;
+        if (depth > 0 && prev_pdf > 0) {
+          float cl = -v3_dot(dir, l->n);
+          w = mis(prev_pdf, sel * h.t * h.t / (l->area * cl));
+        }
+        L = v3_add(L, v3_mul(beta, v3_scale(l->radiance, w)));
+      }
+      if (depth == 0) cov = 1;
+      break;
+    }
+    rt_surface sf;
+    v3 n;
+    if (h.what == 2) {
+      memset(&sf, 0, sizeof sf);
+      sf.albedo = v3_from(o->ground_albedo);
+      n = v3_make(0, 1, 0);
+      if (depth == 0 && o->shadow_catcher) {
+        /* shadow catcher: alpha = 1 − (lit / unoccluded) of the ground, colour black */
+        if (nl == 0) break;
+        float ul = rt_sampler_1d(&s), lu[2];
+        rt_sampler_2d(&s, lu);
+        int li = (int)(ul * nl);
+        if (li >= nl) li = nl - 1;
+        v3 wi, Le;
+        float pl, dist;
+        acc->catch_n += 1;
+        if (light_sample(r, cam, li, p, lu, &wi, &Le, &pl, &dist) && wi.y > 0) {
+          float un = (0.2126f * Le.x + 0.7152f * Le.y + 0.0722f * Le.z) * wi.y / (pl * sel);
+          if (isfinite(un)) {
+            ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s.pixel_seed ^ si, 0x5bd1e995u));
+            st->shadow_rays++;
+            acc->catch_u += un;
+            if (!occluded(r, &c, offset_origin(p, n, wi), wi, dist)) acc->catch_o += un;
+          }
+        }
+        break;
+      }
+    } else {
+      rt_surface_eval(h.slot, h.quad, h.tri, h.u, h.v, &sf);
+      n = sf.n;
+      if (sf.additive) {
+        L = v3_add(L, v3_mul(beta, sf.emission));
+        org = p;
+        tnear = 1e-4f;
+        if (depth >= o->max_depth + 8) break;
+        continue; /* additive surfaces let the ray through */
+      }
+      if (depth == 0) cov = 1;
+      L = v3_add(L, clamp_c(v3_mul(beta, sf.emission), depth >= 1 ? o->clamp : 0));
+      if (sf.unlit) break;
+    }
+    if (h.what == 2 && depth == 0) cov = 1;
+    v3 wo = v3_scale(dir, -1.0f);
+    if (v3_dot(n, wo) < 0) n = v3_scale(n, -1.0f);
+    if (depth + 1 > o->max_depth) break;
+    if (v3_maxc(sf.albedo) <= 0 && !sf.pbr) break;
+    /* next-event estimation: one light, chosen uniformly */
+    float ul = rt_sampler_1d(&s), lu[2];
+    rt_sampler_2d(&s, lu);
+    if (nl > 0) {
+      int li = (int)(ul * nl);
+      if (li >= nl) li = nl - 1;
+      v3 wi, Le;
+      float pl, dist;
+      if (light_sample(r, cam, li, p, lu, &wi, &Le, &pl, &dist)) {
+        float pb;
+        v3 f = rt_bsdf_eval(&sf, n, wo, wi, &pb);
+        if (v3_maxc(f) > 0) {
+          ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s.pixel_seed ^ si, 0x10000u + (uint32_t)depth));
+          st->shadow_rays++;
+          if (!occluded(r, &c, offset_origin(p, n, wi), wi, dist)) {
+            float w = mis(sel * pl, pb);
+            v3 contrib = v3_scale(v3_mul(v3_mul(beta, f), Le), w / (sel * pl));
+            L = v3_add(L, clamp_c(contrib, depth >= 1 ? o->clamp : 0));
+          }
+        }
+      }
+    }
+    /* continue the path by BSDF sampling */
+    float bu[2];
+    rt_sampler_2d(&s, bu);
+    float ulobe = rt_sampler_1d(&s);
+    v3 wi, wgt;
+    float pdf;
+    if (!rt_bsdf_sample(&sf, n, wo, bu, ulobe, &wi, &wgt, &pdf)) break;
+    beta = v3_mul(beta, wgt);
+    prev_pdf = pdf;
+    org = offset_origin(p, n, wi);
+    dir = wi;
+    if (depth + 1 >= o->rr_depth) {
+      float q = fmaxf(0.05f, 1.0f - v3_maxc(beta));
+      if (rt_sampler_1d(&s) < q) break;
+      beta = v3_scale(beta, 1.0f / (1.0f - q));
+    }
+  }
+  if (!(isfinite(L.x) && isfinite(L.y) && isfinite(L.z))) {
+    st->nonfinite++;
+    L = v3_make(0, 0, 0);
+  }
+  acc->rgb[0] += L.x, acc->rgb[1] += L.y, acc->rgb[2] += L.z;
+  acc->cov += cov;
+}
+
+/* The deterministic look: the ray through the pixel centre, alpha-blended and additive
+ * layers composited in depth order, fixed face shading. Also fills the AOVs. */
+typedef struct game_out {
+  v3 rgb;
+  float alpha;
+  bool hit;
+  v3 albedo, normal;
+  float depth;
+  float object, bone;
+} game_out;
+
+static void game_pixel(const rt_renderer *r, const rt_camera *cam, int px, int py, game_out *g) {
+  memset(g, 0, sizeof *g);
+  v3 org, dir;
+  rt_camera_ray(cam, r->o.width, r->o.height, px + 0.5f, py + 0.5f, &org, &dir);
+  float T = 1.0f, tnear = 0;
+  rt_ctx c;
+  ctx_init(&c, r, RT_RAY_GAME, 0);
+  for (int layer = 0; layer < 16 && T > 0; layer++) {
+    rt_hit h;
+    trace(r, &c, org, dir, tnear, &h);
+    if (h.what != 1) break; /* ground and lights are not part of the game look */
+    rt_surface sf;
+    rt_surface_eval(h.slot, h.quad, h.tri, h.u, h.v, &sf);
+    v3 n = sf.n;
+    if (v3_dot(n, dir) > 0) n = v3_scale(n, -1.0f);
+    if (!g->hit) {
+      g->hit = true;
+      g->albedo = sf.base;
+      g->normal = n;
+      g->depth = cam->kind == SCN_CAM_ORTHOGRAPHIC ? h.t : h.t * v3_dot(dir, v3_from(cam->forward));
+      g->object = (float)(h.slot->index + 1);
+      g->bone = (float)(h.quad->bone + 1);
+    }
+    const anim_layer *L = &h.slot->frame->layers[h.quad->layer];
+    float lm = L->light_multiplier > 0 ? L->light_multiplier : 1.0f;
+    float shade = face_shade(n) * lm;
+    v3 col;
+    if (sf.unlit) col = sf.base;
+    else if (h.quad->kind == ANIM_MAT_EMISSIVE || h.quad->kind == ANIM_MAT_EMISSIVE_ALPHA)
+      col = v3_scale(sf.base, 1.0f + (shade - 1.0f) * sf.emissive_mix);
+    else col = v3_scale(sf.base, shade);
+    float a = 1.0f;
+    bool through = false;
+    if (h.quad->kind == ANIM_MAT_ALPHABLEND) a = sf.alpha, through = true;
+    if (sf.additive) {
+      g->rgb = v3_add(g->rgb, v3_scale(sf.emission, T));
+      tnear = h.t * (1.0f + 1e-6f) + 1e-5f;
+      continue;
+    }
+    g->rgb = v3_add(g->rgb, v3_scale(col, T * a));
+    T *= 1.0f - a;
+    if (!through) break;
+    tnear = h.t * (1.0f + 1e-6f) + 1e-5f;
+  }
+  g->alpha = 1.0f - T;
+}
+
+static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
+  rt_renderer *r = J->r;
+  rt_film *f = J->film;
+  int tx = tile % J->tiles_x, ty = tile / J->tiles_x;
+  int x0 = tx * TILE, y0 = ty * TILE, x1 = x0 + TILE, y1 = y0 + TILE;
+  if (x1 > f->width) x1 = f->width;
+  if (y1 > f->height) y1 = f->height;
+  float expo = exp2f(r->o.exposure);
+  for (int y = y0; y < y1; y++)
+    for (int x = x0; x < x1; x++) {
+      size_t i = (size_t)y * f->width + x;
+      game_out g;
+      bool need_game = r->o.look == RT_LOOK_GAME || (f->aovs & (RT_AOV_ALBEDO | RT_AOV_NORMAL | RT_AOV_DEPTH | RT_AOV_ID));
+      if (need_game) {
+        game_pixel(r, J->cam, x, y, &g);
+        st->camera_rays++;
+      }
+      float *px = &f->rgba[i * 4];
+      if (r->o.look == RT_LOOK_GAME) {
+        px[0] = g.rgb.x * expo, px[1] = g.rgb.y * expo, px[2] = g.rgb.z * expo, px[3] = g.alpha;
+      } else {
+        px_acc acc;
+        memset(&acc, 0, sizeof acc);
+        for (int s = 0; s < r->o.spp; s++) path_sample(J, st, x, y, (uint32_t)s, &acc);
+        double inv = 1.0 / r->o.spp;
+        double a = acc.cov * inv;
+        if (acc.catch_n > 0 && acc.catch_u > 0) {
+          double sh = 1.0 - acc.catch_o / acc.catch_u;
+          sh = sh < 0 ? 0 : sh > 1 ? 1 : sh;
+          a += acc.catch_n * inv * sh;
+        }
+        for (int k = 0; k < 3; k++) px[k] = (float)(acc.rgb[k] * inv) * expo;
+        px[3] = (float)(a > 1 ? 1 : a);
+      }
+      if (f->albedo) f->albedo[i * 3] = g.albedo.x, f->albedo[i * 3 + 1] = g.albedo.y, f->albedo[i * 3 + 2] = g.albedo.z;
+      if (f->normal) f->normal[i * 3] = g.normal.x, f->normal[i * 3 + 1] = g.normal.y, f->normal[i * 3 + 2] = g.normal.z;
+      if (f->depth) f->depth[i] = g.depth;
+      if (f->id) f->id[i * 2] = g.object, f->id[i * 2 + 1] = g.bone;
+    }
+}
+
+/* Benchmark twin of path_sample: the same camera rays, then cosine bounces and one shadow
+ * ray per vertex toward the first light, no materials beyond the filter functions. */
+static void bare_tile(rt_job *J, rt_thread_stats *st, int tile) {
+  rt_renderer *r = J->r;
+  int tx = tile % J->tiles_x, ty = tile / J->tiles_x;
+  int x0 = tx * TILE, y0 = ty * TILE, x1 = x0 + TILE, y1 = y0 + TILE;
+  if (x1 > r->o.width) x1 = r->o.width;
+  if (y1 > r->o.height) y1 = r->o.height;
+  for (int y = y0; y < y1; y++)
+    for (int x = x0; x < x1; x++)
+      for (int si = 0; si < r->o.spp; si++) {
+        rt_sampler s;
+        rt_sampler_start(&s, r->o.seed, r->frame, x, y, (uint32_t)si);
+        float u2[2];
+        rt_sampler_2d(&s, u2);
+        v3 org, dir;
+        rt_camera_ray(J->cam, r->o.width, r->o.height, x + u2[0], y + u2[1], &org, &dir);
+        rt_ctx c;
+        for (int depth = 0; depth < r->o.max_depth; depth++) {
+          ctx_init(&c, r, depth ? RT_RAY_BOUNCE : RT_RAY_CAMERA, (uint32_t)depth);
+          rt_hit h;
+          trace(r, &c, org, dir, 0, &h);
+          if (depth == 0) st->camera_rays++;
+          else st->bounce_rays++;
+          if (h.what == 0 || h.what == 3) break;
+          v3 p = v3_add(org, v3_scale(dir, h.t));
+          v3 n = h.what == 1 ? v3_from(h.quad->n) : v3_make(0, 1, 0);
+          if (v3_dot(n, dir) > 0) n = v3_scale(n, -1.0f);
+          float lu[2], bu[2];
+          rt_sampler_2d(&s, lu);
+          rt_sampler_2d(&s, bu);
+          v3 t, b;
+          v3_basis(n, &t, &b);
+          float rr = sqrtf(lu[0]), ph = 2 * RT_PI * lu[1];
+          v3 wl = v3_add(v3_add(v3_scale(t, rr * cosf(ph)), v3_scale(b, rr * sinf(ph))), v3_scale(n, sqrtf(1 - lu[0])));
+          st->shadow_rays++;
+          ctx_init(&c, r, RT_RAY_SHADOW, 7);
+          (void)occluded(r, &c, offset_origin(p, n, wl), wl, INFINITY);
+          if (h.what == 2 && depth == 0 && r->o.shadow_catcher) break;
+          rr = sqrtf(bu[0]), ph = 2 * RT_PI * bu[1];
+          dir = v3_add(v3_add(v3_scale(t, rr * cosf(ph)), v3_scale(b, rr * sinf(ph))), v3_scale(n, sqrtf(1 - bu[0])));
+          org = offset_origin(p, n, dir);
+          if (depth + 1 >= r->o.rr_depth && rt_sampler_1d(&s) < 0.5f) break;
+        }
+      }
+}
+
+static void *worker(void *arg) {
+  rt_job *J = arg;
+  int id = atomic_fetch_add(&J->tid, 1);
+  rt_thread_stats *st = &J->ts[id];
+  for (;;) {
+    int t = atomic_fetch_add(&J->next, 1);
+    if (t >= J->n_tiles) break;
+    if (J->bare) bare_tile(J, st, t);
+    else shade_tile(J, st, t);
+    pthread_mutex_lock(&J->lock);
+    J->done++;
+    if (J->r->o.progress) J->r->o.progress(J->r->o.progress_user, J->done, J->n_tiles);
+    pthread_mutex_unlock(&J->lock);
+  }
+  return NULL;
+}
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+static bool run_job(rt_renderer *r, const rt_camera *cam, rt_film *film, bool bare, rt_thread_stats *sum,
+                    double *secs) {
+  rt_job J;
+  memset(&J, 0, sizeof J);
+  J.r = r, J.cam = cam, J.film = film, J.bare = bare;
+  J.tiles_x = (r->o.width + TILE - 1) / TILE;
+  J.tiles_y = (r->o.height + TILE - 1) / TILE;
+  J.n_tiles = J.tiles_x * J.tiles_y;
+  atomic_init(&J.next, 0);
+  atomic_init(&J.tid, 0);
+  pthread_mutex_init(&J.lock, NULL);
+  int nt = r->threads;
+  J.ts = calloc((size_t)nt, sizeof(rt_thread_stats));
+  pthread_t *th = calloc((size_t)nt, sizeof(pthread_t));
+  if (!J.ts || !th) {
+    free(J.ts);
+    free(th);
+    pthread_mutex_destroy(&J.lock);
+    return false;
+  }
+  double t0 = now_s();
+  int started = 0;
+  for (int i = 1; i < nt; i++)
+    if (pthread_create(&th[i], NULL, worker, &J) == 0) started = i;
+    else break;
+  worker(&J);
+  for (int i = 1; i <= started; i++) pthread_join(th[i], NULL);
+  *secs = now_s() - t0;
+  memset(sum, 0, sizeof *sum);
+  for (int i = 0; i < nt; i++) {
+    sum->camera_rays += J.ts[i].camera_rays;
+    sum->bounce_rays += J.ts[i].bounce_rays;
+    sum->shadow_rays += J.ts[i].shadow_rays;
+    sum->nonfinite += J.ts[i].nonfinite;
+  }
+  free(J.ts);
+  free(th);
+  pthread_mutex_destroy(&J.lock);
+  return true;
+}
+
+bool rt_renderer_render(rt_renderer *r, const rt_camera *cam, rt_film *film, mr_diags *diags) {
+  if (!film->rgba || film->width != r->o.width || film->height != r->o.height) {
+    mr_error(diags, RT_E_OPTIONS, NULL, "film is %dx%d but the renderer was made for %dx%d", film->width,
+             film->height, r->o.width, r->o.height);
+    return false;
+  }
+  r->diags = diags;
+  rt_thread_stats sum;
+  double secs = 0;
+  if (!run_job(r, cam, film, false, &sum, &secs)) {
+    mr_error(diags, RT_E_EMBREE, NULL, "out of memory starting the render threads");
+    r->diags = NULL;
+    return false;
+  }
+  r->stats.camera_rays = sum.camera_rays;
+  r->stats.bounce_rays = sum.bounce_rays;
+  r->stats.shadow_rays = sum.shadow_rays;
+  r->stats.nonfinite = sum.nonfinite;
+  r->stats.render_seconds = secs;
+  if (sum.nonfinite)
+    mr_warning(diags, RT_W_NONFINITE, NULL, "frame %d: %llu non-finite samples were zeroed", r->frame,
+               (unsigned long long)sum.nonfinite);
+  bool ok = r->embree_errors == 0;
+  r->diags = NULL;
+  return ok;
+}
+
+double rt_renderer_bench_bare(rt_renderer *r, const rt_camera *cam, mr_diags *diags) {
+  r->diags = diags;
+  rt_thread_stats sum;
+  double secs = 0;
+  rt_film dummy;
+  memset(&dummy, 0, sizeof dummy);
+  void (*prog)(void *, int, int) = r->o.progress;
+  r->o.progress = NULL;
+  bool ok = run_job(r, cam, &dummy, true, &sum, &secs);
+  r->o.progress = prog;
+  r->diags = NULL;
+  if (!ok || secs <= 0) return 0;
+  return (double)(sum.camera_rays + sum.bounce_rays + sum.shadow_rays) / secs;
+}
+
+bool rt_film_init(rt_film *f, int width, int height, unsigned aovs) {
+  memset(f, 0, sizeof *f);
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) return false;
+  size_t n = (size_t)width * height;
+  f->width = width, f->height = height, f->aovs = aovs;
+  f->rgba = calloc(n * 4, sizeof(float));
+  if (aovs & RT_AOV_ALBEDO) f->albedo = calloc(n * 3, sizeof(float));
+  if (aovs & RT_AOV_NORMAL) f->normal = calloc(n * 3, sizeof(float));
+  if (aovs & RT_AOV_DEPTH) f->depth = calloc(n, sizeof(float));
+  if (aovs & RT_AOV_ID) f->id = calloc(n * 2, sizeof(float));
+  if (!f->rgba || ((aovs & RT_AOV_ALBEDO) && !f->albedo) || ((aovs & RT_AOV_NORMAL) && !f->normal) ||
+      ((aovs & RT_AOV_DEPTH) && !f->depth) || ((aovs & RT_AOV_ID) && !f->id)) {
+    rt_film_fini(f);
+    return false;
+  }
+  return true;
+}
+
+void rt_film_fini(rt_film *f) {
+  free(f->rgba);
+  free(f->albedo);
+  free(f->normal);
+  free(f->depth);
+  free(f->id);
+  memset(f, 0, sizeof *f);
+}

@@ -1,0 +1,75 @@
+/* rt_sampler — deterministic sample generation: Owen-scrambled Sobol points (Burley 2020,
+ * "Practical Hash-based Owen Scrambling") in independent 2D pairs, seeded by
+ * (seed, frame, pixel) and indexed by sample number, so no value depends on threads or tiles. */
+#include "rt_internal.h"
+
+uint32_t rt_hash(uint32_t x) {
+  /* lowbias32 (Chris Wellons): a good 32-bit integer hash */
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
+uint32_t rt_hash_combine(uint32_t seed, uint32_t v) {
+  return seed ^ (rt_hash(v) + 0x9e3779b9U + (seed << 6) + (seed >> 2));
+}
+
+static uint32_t reverse_bits(uint32_t x) {
+  x = ((x >> 1) & 0x55555555U) | ((x & 0x55555555U) << 1);
+  x = ((x >> 2) & 0x33333333U) | ((x & 0x33333333U) << 2);
+  x = ((x >> 4) & 0x0F0F0F0FU) | ((x & 0x0F0F0F0FU) << 4);
+  x = ((x >> 8) & 0x00FF00FFU) | ((x & 0x00FF00FFU) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+static uint32_t laine_karras(uint32_t x, uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cU;
+  x ^= x * 0xb82f1e52U;
+  x ^= x * 0xc7afe638U;
+  x ^= x * 0x8d22f6e6U;
+  return x;
+}
+
+static uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
+  return reverse_bits(laine_karras(reverse_bits(x), seed));
+}
+
+/* Sobol dimension 1 (polynomial x+1): v_k = v_{k-1} ^ (v_{k-1} >> 1). */
+static uint32_t sobol_dim1(uint32_t index) {
+  uint32_t r = 0, v = 0x80000000U;
+  for (; index; index >>= 1) {
+    if (index & 1) r ^= v;
+    v ^= v >> 1;
+  }
+  return r;
+}
+
+void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, uint32_t index) {
+  uint32_t h = rt_hash(seed ^ 0xa511e9b3U);
+  h = rt_hash_combine(h, (uint32_t)frame);
+  h = rt_hash_combine(h, (uint32_t)px);
+  h = rt_hash_combine(h, (uint32_t)py);
+  s->pixel_seed = h;
+  s->index = index;
+  s->dim = 0;
+}
+
+void rt_sampler_2d(rt_sampler *s, float out[2]) {
+  uint32_t seed = rt_hash_combine(s->pixel_seed, s->dim++);
+  uint32_t i = nested_uniform_scramble(s->index, rt_hash_combine(seed, 0x1u));
+  uint32_t x = nested_uniform_scramble(reverse_bits(i), rt_hash_combine(seed, 0x2u));
+  uint32_t y = nested_uniform_scramble(sobol_dim1(i), rt_hash_combine(seed, 0x3u));
+  /* 24 bits so the float is exactly representable and < 1 */
+  out[0] = (float)(x >> 8) * (1.0f / 16777216.0f);
+  out[1] = (float)(y >> 8) * (1.0f / 16777216.0f);
+}
+
+float rt_sampler_1d(rt_sampler *s) {
+  float u[2];
+  rt_sampler_2d(s, u);
+  return u[0];
+}

@@ -1,0 +1,332 @@
+/* rt_scene — the renderer object: options, the Embree device (error callback →
+ * diagnostics), the top scene (static ground and rect lights built once, one instance per
+ * entity), per-entity scenes rebuilt (LOW quality) or refit every frame, and the filter
+ * function that gives alpha test, stochastic blend and one-sided planes to every ray kind. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "rt_internal.h"
+
+void rt_options_defaults(rt_options *o) {
+  memset(o, 0, sizeof *o);
+  o->width = o->height = 512;
+  o->spp = 64;
+  o->max_depth = 6;
+  o->rr_depth = 3;
+  o->look = RT_LOOK_PATH;
+  o->filter_radius = 1.0f;
+  o->ground = true;
+  o->shadow_catcher = true;
+  o->ground_albedo[0] = o->ground_albedo[1] = o->ground_albedo[2] = 0.8f;
+}
+
+void rt_options_from_scene(rt_options *o, const scn_render_settings *s) {
+  o->width = s->width, o->height = s->height;
+  o->spp = s->spp;
+  o->max_depth = s->max_depth;
+  o->look = s->look == SCN_LOOK_GAME ? RT_LOOK_GAME : RT_LOOK_PATH;
+  o->seed = s->seed;
+  o->clamp = s->clamp;
+  o->ground = s->ground;
+  o->shadow_catcher = s->shadow_catcher;
+  o->exposure = s->exposure;
+}
+
+void rt_embree_error(void *user, enum RTCError code, const char *str) {
+  rt_renderer *r = user;
+  pthread_mutex_lock(&r->diag_lock);
+  r->embree_errors++;
+  if (r->diags) mr_error(r->diags, RT_E_EMBREE, NULL, "Embree error %d: %s", (int)code, str ? str : "");
+  pthread_mutex_unlock(&r->diag_lock);
+}
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+/* SOA accessors (Embree's RTCHitN_* helpers exist only in C++): RTCHitN is Ng_x, Ng_y, Ng_z,
+ * u, v, primID, geomID, each N wide; RTCRayN is org_x..z, tnear, dir_x..z, … */
+static float hitn_f(const struct RTCHitN *h, unsigned N, unsigned i, unsigned field) {
+  return ((const float *)h)[field * N + i];
+}
+static unsigned hitn_prim(const struct RTCHitN *h, unsigned N, unsigned i) { return ((const unsigned *)h)[5 * N + i]; }
+static float rayn_f(const struct RTCRayN *r, unsigned N, unsigned i, unsigned field) {
+  return ((const float *)r)[field * N + i];
+}
+
+/* ---- the filter: alpha test, stochastic blend, one-sided planes (all ray kinds) ---- */
+static void quad_filter(const struct RTCFilterFunctionNArguments *args) {
+  const rt_slot *s = args->geometryUserPtr;
+  const rt_ctx *c = (const rt_ctx *)args->context;
+  for (unsigned i = 0; i < args->N; i++) {
+    if (!args->valid[i]) continue;
+    unsigned prim = hitn_prim(args->hit, args->N, i);
+    int qi = s->n_plain + (int)(prim >> 1);
+    if (qi >= s->n_quads) continue;
+    const rt_quad *q = &s->quads[qi];
+    if (q->flags & RT_QF_CULL) {
+      float d = rayn_f(args->ray, args->N, i, 4) * q->n[0] + rayn_f(args->ray, args->N, i, 5) * q->n[1] +
+                rayn_f(args->ray, args->N, i, 6) * q->n[2];
+      if (d > 0) {
+        args->valid[i] = 0;
+        continue;
+      }
+    }
+    int k = q->kind;
+    if (k == ANIM_MAT_OPAQUE || k == ANIM_MAT_OPAQUE_NOCULL || k == ANIM_MAT_EMISSIVE || k == ANIM_MAT_CHANGE_COLOR)
+      continue;
+    float a = rt_quad_alpha(s, q, hitn_f(args->hit, args->N, i, 3), hitn_f(args->hit, args->N, i, 4), (int)(prim & 1));
+    bool keep;
+    if (k == ANIM_MAT_EMISSIVE_ALPHA) keep = a >= 0.5f / 255.0f;
+    else if (k == ANIM_MAT_ALPHABLEND || k == ANIM_MAT_ADDITIVE) {
+      if (c->kind == RT_RAY_GAME) keep = a >= 0.5f / 255.0f; /* composited in order by the caller */
+      else if (k == ANIM_MAT_ADDITIVE && c->kind == RT_RAY_SHADOW) keep = false;
+      else {
+        uint32_t h = rt_hash(rt_hash_combine(rt_hash_combine(c->seed, (uint32_t)s->index), (uint32_t)qi));
+        keep = (float)(h >> 8) * (1.0f / 16777216.0f) < a;
+      }
+    } else keep = a >= 0.5f;
+    if (!keep) args->valid[i] = 0;
+  }
+}
+
+static void slot_init(rt_renderer *r, rt_slot *s, int index) {
+  memset(s, 0, sizeof *s);
+  s->r = r;
+  s->index = index;
+  s->scene = rtcNewScene(r->device);
+  rtcSetSceneFlags(s->scene, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(s->scene, RTC_BUILD_QUALITY_LOW);
+  for (int k = 0; k < 2; k++) {
+    s->geom[k] = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetGeometryBuildQuality(s->geom[k], RTC_BUILD_QUALITY_LOW);
+    rtcSetGeometryUserData(s->geom[k], s);
+    if (k == 1) {
+      rtcSetGeometryIntersectFilterFunction(s->geom[k], quad_filter);
+      rtcSetGeometryOccludedFilterFunction(s->geom[k], quad_filter);
+    }
+    s->geom_id[k] = rtcAttachGeometry(s->scene, s->geom[k]);
+    rtcDisableGeometry(s->geom[k]);
+  }
+  s->instance = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(s->instance, s->scene);
+  const float id[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  rtcSetGeometryTransform(s->instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, id);
+  rtcCommitGeometry(s->instance);
+  s->inst_id = rtcAttachGeometry(r->top, s->instance);
+  rtcDisableGeometry(s->instance);
+  s->built_quads = s->built_plain = -1;
+}
+
+static void slot_fini(rt_renderer *r, rt_slot *s) {
+  if (s->instance) rtcDetachGeometry(r->top, s->inst_id);
+  for (int k = 0; k < 2; k++)
+    if (s->geom[k]) rtcReleaseGeometry(s->geom[k]);
+  if (s->instance) rtcReleaseGeometry(s->instance);
+  if (s->scene) rtcReleaseScene(s->scene);
+  free(s->verts);
+  free(s->tris);
+  free(s->quads);
+}
+
+/* Commits one entity's posed buffers: refit when the topology is what the BVH holds. */
+static bool slot_commit(rt_slot *s, bool *refit) {
+  int nv = s->n_quads * 4;
+  bool same = s->n_quads == s->built_quads && s->n_plain == s->built_plain;
+  *refit = same;
+  for (int k = 0; k < 2; k++) {
+    int first = k == 0 ? 0 : s->n_plain, count = k == 0 ? s->n_plain : s->n_quads - s->n_plain;
+    RTCGeometry g = s->geom[k];
+    if (count == 0) {
+      rtcDisableGeometry(g);
+      continue;
+    }
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, s->verts, 0, sizeof(float[4]),
+                               (size_t)nv);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, s->tris,
+                               sizeof(uint32_t[3]) * 2 * (size_t)first, sizeof(uint32_t[3]), 2 * (size_t)count);
+    rtcSetGeometryBuildQuality(g, same ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_LOW);
+    rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcEnableGeometry(g);
+    rtcCommitGeometry(g);
+  }
+  rtcCommitScene(s->scene);
+  s->built_quads = s->n_quads;
+  s->built_plain = s->n_plain;
+  return true;
+}
+
+rt_renderer *rt_renderer_create(const rt_options *opts, const scn_light *lights, int n_lights, mr_diags *diags) {
+  rt_options o;
+  if (opts) o = *opts;
+  else rt_options_defaults(&o);
+  bool bad = false;
+  if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384) {
+    mr_error(diags, RT_E_OPTIONS, NULL, "image size %dx%d is impossible (each side must be 1..16384)", o.width,
+             o.height);
+    bad = true;
+  }
+  if (o.look == RT_LOOK_PATH && (o.spp < 1 || o.spp > 1 << 20)) {
+    mr_error(diags, RT_E_OPTIONS, NULL, "samples per pixel %d is impossible (1..1048576)", o.spp);
+    bad = true;
+  }
+  if (o.max_depth < 1 || o.max_depth > 64) {
+    mr_error(diags, RT_E_OPTIONS, NULL, "max depth %d is impossible (1..64)", o.max_depth);
+    bad = true;
+  }
+  if (o.threads < 0 || o.threads > 1024) {
+    mr_error(diags, RT_E_OPTIONS, NULL, "thread count %d is impossible (0 = all cores, up to 1024)", o.threads);
+    bad = true;
+  }
+  if (!(o.filter_radius >= 0 && o.filter_radius <= 4)) {
+    mr_error(diags, RT_E_OPTIONS, NULL, "filter radius must be 0..4 pixels");
+    bad = true;
+  }
+  if (!isfinite(o.clamp) || o.clamp < 0 || !isfinite(o.exposure)) {
+    mr_error(diags, RT_E_OPTIONS, NULL, "clamp must be >= 0 and exposure finite");
+    bad = true;
+  }
+  if (bad) return NULL;
+  rt_renderer *r = calloc(1, sizeof *r);
+  if (!r) return NULL;
+  r->o = o;
+  r->diags = diags;
+  pthread_mutex_init(&r->diag_lock, NULL);
+  long nc = sysconf(_SC_NPROCESSORS_ONLN);
+  r->threads = o.threads > 0 ? o.threads : (nc > 0 ? (int)nc : 1);
+  char cfg[64];
+  snprintf(cfg, sizeof cfg, "threads=%d", r->threads);
+  r->device = rtcNewDevice(cfg);
+  if (!r->device) {
+    mr_error(diags, RT_E_EMBREE, NULL, "Embree device could not be created (error %d)", (int)rtcGetDeviceError(NULL));
+    pthread_mutex_destroy(&r->diag_lock);
+    free(r);
+    return NULL;
+  }
+  rtcSetDeviceErrorFunction(r->device, rt_embree_error, r);
+  r->top = rtcNewScene(r->device);
+  rtcSetSceneBuildQuality(r->top, RTC_BUILD_QUALITY_LOW);
+  rtcSetSceneFlags(r->top, RTC_SCENE_FLAG_DYNAMIC);
+  r->ground_id = RTC_INVALID_GEOMETRY_ID;
+  if (o.look == RT_LOOK_PATH && o.ground) {
+    /* static: built once, lives for the renderer (feet level y = 0) */
+    RTCGeometry g = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_QUAD);
+    float *vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(float) * 3, 4);
+    unsigned *ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, sizeof(unsigned) * 4, 1);
+    if (vb && ib) {
+      const float e = 1000.0f, q[12] = {-e, 0, -e, -e, 0, e, e, 0, e, e, 0, -e};
+      memcpy(vb, q, sizeof q);
+      for (int k = 0; k < 4; k++) ib[k] = (unsigned)k;
+      rtcCommitGeometry(g);
+      r->ground_id = rtcAttachGeometry(r->top, g);
+      r->has_ground = true;
+    }
+    rtcReleaseGeometry(g);
+  }
+  if (!rt_lights_create(r, lights, n_lights, diags) || r->embree_errors) {
+    rt_renderer_destroy(r);
+    return NULL;
+  }
+  r->diags = NULL;
+  return r;
+}
+
+void rt_renderer_destroy(rt_renderer *r) {
+  if (!r) return;
+  for (int i = 0; i < r->n_slots; i++) slot_fini(r, &r->slots[i]);
+  free(r->slots);
+  free(r->inst_map);
+  rt_lights_destroy(r);
+  if (r->top) rtcReleaseScene(r->top);
+  if (r->device) rtcReleaseDevice(r->device);
+  pthread_mutex_destroy(&r->diag_lock);
+  free(r);
+}
+
+bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, int n, int frame, mr_diags *diags) {
+  double t0 = now_s();
+  r->diags = diags;
+  r->embree_errors = 0;
+  r->frame = frame;
+  if (n > r->cap_slots) {
+    int cap = r->cap_slots ? r->cap_slots : 4;
+    while (cap < n) cap *= 2;
+    /* slots are referenced by Embree user pointers: never move them; grow by re-creating */
+    rt_slot *ns = calloc((size_t)cap, sizeof(rt_slot));
+    if (!ns) return false;
+    for (int i = 0; i < r->n_slots; i++) slot_fini(r, &r->slots[i]);
+    free(r->slots);
+    for (int k = 0; k < r->inst_map_n; k++) r->inst_map[k] = -1;
+    r->slots = ns;
+    r->cap_slots = cap;
+    r->n_slots = 0;
+  }
+  while (r->n_slots < n) {
+    slot_init(r, &r->slots[r->n_slots], r->n_slots);
+    rt_slot *s = &r->slots[r->n_slots];
+    if ((int)s->inst_id >= r->inst_map_n) {
+      int nn = (int)s->inst_id * 2 + 8;
+      int *m = realloc(r->inst_map, sizeof(int) * (size_t)nn);
+      if (!m) return false;
+      for (int k = r->inst_map_n; k < nn; k++) m[k] = -1;
+      r->inst_map = m;
+      r->inst_map_n = nn;
+    }
+    r->inst_map[s->inst_id] = r->n_slots;
+    r->n_slots++;
+  }
+  bool all_refit = n > 0;
+  int nq = 0;
+  r->has_bounds = false;
+  for (int i = 0; i < r->n_slots; i++) {
+    rt_slot *s = &r->slots[i];
+    if (i >= n || !entities[i]) {
+      rtcDisableGeometry(s->instance);
+      rtcCommitGeometry(s->instance);
+      s->n_quads = 0;
+      continue;
+    }
+    if (!rt_mesh_build(s, entities[i])) {
+      mr_error(diags, RT_E_EMBREE, NULL, "out of memory building the posed mesh");
+      return false;
+    }
+    bool refit = false;
+    slot_commit(s, &refit);
+    all_refit = all_refit && refit;
+    nq += s->n_quads;
+    if (s->n_quads) rtcEnableGeometry(s->instance);
+    else rtcDisableGeometry(s->instance);
+    rtcCommitGeometry(s->instance);
+    for (int v = 0; v < s->n_quads * 4; v++)
+      for (int k = 0; k < 3; k++) {
+        float x = s->verts[v][k];
+        if (!r->has_bounds || x < r->bmin[k]) r->bmin[k] = x;
+        if (!r->has_bounds || x > r->bmax[k]) r->bmax[k] = x;
+        if (k == 2) r->has_bounds = true;
+      }
+  }
+  r->n_active = n;
+  rtcCommitScene(r->top);
+  memset(&r->stats, 0, sizeof r->stats);
+  r->stats.n_quads = nq;
+  r->stats.n_entities = n;
+  r->stats.refit = all_refit;
+  r->stats.build_seconds = now_s() - t0;
+  bool ok = r->embree_errors == 0;
+  r->diags = NULL;
+  return ok;
+}
+
+bool rt_renderer_bounds(const rt_renderer *r, float min[3], float max[3]) {
+  if (!r->has_bounds) return false;
+  memcpy(min, r->bmin, sizeof r->bmin);
+  memcpy(max, r->bmax, sizeof r->bmax);
+  return true;
+}
+
+const rt_stats *rt_renderer_stats(const rt_renderer *r) { return &r->stats; }

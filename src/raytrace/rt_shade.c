@@ -1,0 +1,170 @@
+/* rt_shade — materials at a hit: nearest-texel sampling, the §9 material rules (alpha test,
+ * blend, emissive masks, change-colour tint, overlay, multitexture, ignore_lighting), PBR
+ * texture sets, and the BSDFs (Lambert; GGX specular over Lambert when a texture set exists). */
+#include <string.h>
+
+#include "rt_shade.h"
+
+void rt_quad_uv(const rt_quad *q, int tri, float bu, float bv, float uv[2]) {
+  /* triangle 0 = corners (0,1,2), triangle 1 = (0,2,3); Embree: p = (1-u-v)·v0 + u·v1 + v·v2 */
+  int i1 = tri ? 2 : 1, i2 = tri ? 3 : 2;
+  float w0 = 1.0f - bu - bv;
+  uv[0] = w0 * q->uv[0][0] + bu * q->uv[i1][0] + bv * q->uv[i2][0];
+  uv[1] = w0 * q->uv[0][1] + bu * q->uv[i1][1] + bv * q->uv[i2][1];
+}
+
+static int wrap(int x, int n) { return ((x % n) + n) % n; }
+
+void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
+              float out[4]) {
+  if (!t || !t->image.rgba || t->image.width <= 0 || t->image.height <= 0) {
+    out[0] = out[1] = out[2] = out[3] = 1.0f;
+    return;
+  }
+  int w = t->image.width, h = t->image.height;
+  float fx = floorf(u * (float)w), fy = floorf(v * (float)h);
+  int x = isfinite(fx) ? (int)fmaxf(fminf(fx, 1e8f), -1e8f) : 0;
+  int y = isfinite(fy) ? (int)fmaxf(fminf(fy, 1e8f), -1e8f) : 0;
+  if (clamp_rect) {
+    /* stay inside the face's own rectangle: no bleeding at edges, u = 1 stays on the face */
+    if (x < tmin[0]) x = tmin[0];
+    if (x > tmax[0]) x = tmax[0];
+    if (y < tmin[1]) y = tmin[1];
+    if (y > tmax[1]) y = tmax[1];
+    x = wrap(x, w), y = wrap(y, h);
+  } else {
+    x = x < 0 ? 0 : x >= w ? w - 1 : x;
+    y = y < 0 ? 0 : y >= h ? h - 1 : y;
+  }
+  memcpy(out, &t->image.rgba[((size_t)y * w + x) * 4], sizeof(float) * 4);
+}
+
+static const scn_texture *slot_tex(const anim_layer *L, int i) { return i < L->n_textures ? L->textures[i] : NULL; }
+
+float rt_quad_alpha(const rt_slot *s, const rt_quad *q, float bu, float bv, int tri) {
+  const anim_layer *L = &s->frame->layers[q->layer];
+  float uv[2], t[4];
+  rt_quad_uv(q, tri, bu, bv, uv);
+  rt_texel(slot_tex(L, 0), uv[0], uv[1], q->tex_min, q->tex_max, true, t);
+  return t[3];
+}
+
+void rt_surface_eval(const rt_slot *s, const rt_quad *q, int tri, float bu, float bv, rt_surface *out) {
+  const anim_layer *L = &s->frame->layers[q->layer];
+  memset(out, 0, sizeof *out);
+  float uv[2], t[4];
+  rt_quad_uv(q, tri, bu, bv, uv);
+  const scn_texture *t0 = slot_tex(L, 0);
+  rt_texel(t0, uv[0], uv[1], q->tex_min, q->tex_max, true, t);
+  v3 rgb = v3_make(t[0], t[1], t[2]);
+  float a = t[3];
+  v3 tint = v3_make(L->color[0], L->color[1], L->color[2]);
+  out->alpha = 1.0f;
+  switch (q->kind) {
+  case ANIM_MAT_CHANGE_COLOR: /* alpha = tint mask */
+    rgb = v3_add(v3_scale(rgb, 1.0f - a), v3_scale(v3_mul(rgb, tint), a));
+    break;
+  case ANIM_MAT_ALPHATEST_CHANGE_COLOR: rgb = v3_mul(rgb, tint); break;
+  case ANIM_MAT_MULTITEXTURE:
+    for (int i = 1; i < L->n_textures; i++) {
+      float t1[4];
+      rt_texel(slot_tex(L, i), uv[0], uv[1], NULL, NULL, false, t1);
+      rgb = v3_add(v3_scale(rgb, 1.0f - t1[3]), v3_scale(v3_make(t1[0], t1[1], t1[2]), t1[3]));
+    }
+    break;
+  case ANIM_MAT_ALPHABLEND: out->alpha = a; break;
+  default: break;
+  }
+  /* overlay (USE_OVERLAY) before lighting */
+  float oa = L->overlay[3];
+  if (oa > 0) rgb = v3_add(v3_scale(rgb, 1.0f - oa), v3_scale(v3_make(L->overlay[0], L->overlay[1], L->overlay[2]), oa));
+  float lm = L->light_multiplier > 0 ? L->light_multiplier : 1.0f;
+  out->base = rgb;
+  if (L->ignore_lighting) {
+    out->unlit = true;
+    out->emission = rgb;
+    out->albedo = v3_make(0, 0, 0);
+  } else if (q->kind == ANIM_MAT_EMISSIVE || q->kind == ANIM_MAT_EMISSIVE_ALPHA) {
+    /* rgb · mix(1, L, a): the (1 − a) part glows */
+    out->emission = v3_scale(rgb, 1.0f - a);
+    out->albedo = v3_scale(rgb, a * lm);
+    out->emissive_mix = a;
+  } else if (q->kind == ANIM_MAT_ADDITIVE) {
+    out->additive = true;
+    out->emission = v3_scale(rgb, a);
+    out->albedo = v3_make(0, 0, 0);
+  } else {
+    out->albedo = v3_scale(rgb, lm);
+  }
+  out->n = v3_from(q->n);
+  out->bone = q->bone;
+  /* PBR texture set (§9): R metal, G emissive, B roughness */
+  if (t0 && t0->pbr) {
+    float mer[4];
+    if (t0->pbr->mer) {
+      scn_texture tmp;
+      memset(&tmp, 0, sizeof tmp);
+      tmp.image = *t0->pbr->mer;
+      rt_texel(&tmp, uv[0], uv[1], NULL, NULL, false, mer);
+    } else {
+      memcpy(mer, t0->pbr->mer_uniform, sizeof mer);
+    }
+    out->pbr = true;
+    out->metal = fminf(fmaxf(mer[0], 0), 1);
+    out->rough = fminf(fmaxf(mer[2], 0.02f), 1);
+    if (mer[1] > 0) out->emission = v3_add(out->emission, v3_scale(rgb, mer[1]));
+  }
+}
+
+/* ---- BSDF ---- */
+
+static float ggx_d(float nh, float a2) {
+  float d = nh * nh * (a2 - 1.0f) + 1.0f;
+  return a2 / (RT_PI * d * d);
+}
+static float smith_g1(float nv, float a2) { return 2.0f * nv / (nv + sqrtf(a2 + (1.0f - a2) * nv * nv)); }
+
+static float spec_prob(const rt_surface *s) { return s->pbr ? 0.25f + 0.6f * s->metal : 0.0f; }
+
+v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf) {
+  float ni = v3_dot(n, wi), no = v3_dot(n, wo);
+  *pdf = 0;
+  if (ni <= 0 || no <= 0) return v3_make(0, 0, 0);
+  if (!s->pbr) {
+    *pdf = ni * RT_INV_PI;
+    return v3_scale(s->albedo, ni * RT_INV_PI);
+  }
+  float ps = spec_prob(s);
+  v3 h = v3_norm(v3_add(wi, wo));
+  float nh = fmaxf(v3_dot(n, h), 0), oh = fmaxf(v3_dot(wo, h), 1e-6f);
+  float a = s->rough * s->rough, a2 = fmaxf(a * a, 1e-6f);
+  float D = ggx_d(nh, a2), G = smith_g1(ni, a2) * smith_g1(no, a2);
+  v3 f0 = v3_add(v3_scale(v3_make(0.04f, 0.04f, 0.04f), 1.0f - s->metal), v3_scale(s->albedo, s->metal));
+  float fw = powf(1.0f - oh, 5.0f);
+  v3 F = v3_add(f0, v3_scale(v3_sub(v3_make(1, 1, 1), f0), fw));
+  v3 spec = v3_scale(F, D * G / (4.0f * no));  /* already times cos(ni) */
+  v3 diff = v3_scale(v3_mul(s->albedo, v3_sub(v3_make(1, 1, 1), F)), (1.0f - s->metal) * ni * RT_INV_PI);
+  *pdf = ps * D * nh / (4.0f * oh) + (1.0f - ps) * ni * RT_INV_PI;
+  return v3_add(spec, diff);
+}
+
+bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u[2], float ul, v3 *wi, v3 *weight, float *pdf) {
+  v3 t, b;
+  v3_basis(n, &t, &b);
+  float ps = spec_prob(s);
+  if (s->pbr && ul < ps) {
+    float a = s->rough * s->rough, a2 = fmaxf(a * a, 1e-6f);
+    float cos_t = sqrtf((1.0f - u[0]) / (1.0f + (a2 - 1.0f) * u[0])), sin_t = sqrtf(fmaxf(0, 1.0f - cos_t * cos_t));
+    float phi = 2.0f * RT_PI * u[1];
+    v3 h = v3_add(v3_add(v3_scale(t, sin_t * cosf(phi)), v3_scale(b, sin_t * sinf(phi))), v3_scale(n, cos_t));
+    *wi = v3_sub(v3_scale(h, 2.0f * v3_dot(wo, h)), wo);
+  } else {
+    float r = sqrtf(u[0]), phi = 2.0f * RT_PI * u[1];
+    float z = sqrtf(fmaxf(0, 1.0f - u[0]));
+    *wi = v3_add(v3_add(v3_scale(t, r * cosf(phi)), v3_scale(b, r * sinf(phi))), v3_scale(n, z));
+  }
+  v3 f = rt_bsdf_eval(s, n, wo, *wi, pdf);
+  if (!(*pdf > 1e-8f)) return false;
+  *weight = v3_scale(f, 1.0f / *pdf);
+  return true;
+}
