@@ -769,7 +769,9 @@ static void sim_frame(anim_instance *I, int f) {
 /* Brings the simulation to frame `f`, from the best checkpoint when going backwards. */
 static void simulate_to(anim_instance *I, int f) {
   int iv = I->checkpoint_interval;
-  int kbest = f / iv + 1; /* checkpoint k ≥ 1 holds the state after frame (k−1)·iv */
+  /* checkpoint k ≥ 1 holds the state after frame (k−1)·iv; take one strictly before f, so
+   * frame f itself is simulated and its contribution list exists */
+  int kbest = f > 0 ? (f - 1) / iv + 1 : 0;
   while (kbest > 0 && (kbest >= I->n_checkpoints || !I->checkpoints[kbest].clips)) kbest--;
   int cp_frame = kbest == 0 ? -1 : (kbest - 1) * iv;
   if (I->sim.frame > f || cp_frame > I->sim.frame) {

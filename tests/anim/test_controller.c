@@ -1,0 +1,201 @@
+/* test_controller — §5: crossfade 25 at t = 1.05, blend via the shortest path, blend curve,
+ * one transition per frame, state variables with remap_curve, on_entry, all_animations_finished
+ * returning, nested controllers multiplying weights, state_time. */
+#include "fixture.h"
+
+static fx F;
+static geo_model *G;
+
+static scn_animation *const_anim(const char *id, int axis, const char *v, scn_loop loop, float len) {
+  scn_animation *a = fx_anim(&F, id, loop, len, 1);
+  scn_keyframe *k = fx_keys(&F, a, 0, "head", SCN_ROTATION, 1);
+  const char *xyz[3] = {"0", "0", "0"};
+  xyz[axis] = v;
+  fx_key_expr(&F, k, 0.0f, xyz[0], xyz[1], xyz[2]);
+  return a;
+}
+
+/* Two-state controller A → B on `cond`; A plays anim a, B plays anim b. */
+static scn_entity *two_states(const char *cond, scn_animation *a, scn_animation *b, scn_controller **out) {
+  scn_entity *e = fx_entity(&F, "t:ctrl", G);
+  scn_controller *c = fx_ctrl(&F, "controller.animation.t", 2);
+  c->states[0].name = "A";
+  c->states[1].name = "B";
+  const char *na[1] = {"a"}, *nb[1] = {"b"};
+  fx_state_anims(&F, &c->states[0], 1, na, NULL);
+  fx_state_anims(&F, &c->states[1], 1, nb, NULL);
+  int tgt[1] = {1};
+  const char *cs[1] = {cond};
+  fx_state_transitions(&F, &c->states[0], 1, tgt, cs);
+  fx_entity_anim(e, "a", a, NULL);
+  fx_entity_anim(e, "b", b, NULL);
+  fx_animate(&F, e, fx_entity_anim(e, "ctrl", NULL, c), NULL);
+  *out = c;
+  return e;
+}
+
+int main(void) {
+  fx_init(&F);
+  G = fx_geo(&F, 1);
+  fx_bone(&F, G, 0, "head", -1, 0, 24, 0);
+
+  /* crossfade: A (x = 40) blend_transition 0.2, switch at t = 1.00 → 25 at 1.05, −20 from 1.20 */
+  {
+    scn_controller *c;
+    scn_entity *e = two_states("query.life_time >= 1.0", const_anim("animation.a", 0, "40", SCN_LOOP_REPEAT, 0),
+                               const_anim("animation.b", 0, "-20", SCN_LOOP_REPEAT, 0), &c);
+    c->states[0].blend_time = 0.2f;
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 19, 0, &F)->local_rotation[0], 40.0, 1e-4);
+    CHECK_NEAR(fx_frame_bone(&r, 20, 0, &F)->local_rotation[0], 40.0, 1e-4); /* p = 0 at the switch */
+    CHECK_STR(r.fr.controllers[0].state, "B");
+    CHECK_NEAR(fx_frame_bone(&r, 21, 0, &F)->local_rotation[0], 25.0, 1e-4);
+    CHECK_NEAR(r.fr.controllers[0].blend, 0.25, 1e-5);
+    CHECK_NEAR(fx_frame_bone(&r, 24, 0, &F)->local_rotation[0], -20.0, 1e-4);
+    CHECK_NEAR(fx_frame_bone(&r, 30, 0, &F)->local_rotation[0], -20.0, 1e-4);
+    fx_run_end(&r);
+    /* the same as a blend curve {0: 1, 0.2: 0} of the outgoing weight */
+    c->states[0].blend_time = 0.0f;
+    scn_curve_point *cp = MR_ARENA_NEW(&F.arena, scn_curve_point, 2);
+    cp[0].x = 0.0f, cp[0].y = 1.0f, cp[1].x = 0.2f, cp[1].y = 0.0f;
+    c->states[0].blend_curve = cp;
+    c->states[0].n_blend_curve = 2;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 21, 0, &F)->local_rotation[0], 25.0, 1e-4);
+    CHECK_NEAR(fx_frame_bone(&r, 24, 0, &F)->local_rotation[0], -20.0, 1e-4);
+    fx_run_end(&r);
+  }
+  /* blend_via_shortest_path: 170 ↔ −170 at p = 0.5 → 180, not 0 */
+  {
+    scn_controller *c;
+    scn_entity *e = two_states("query.life_time >= 1.0", const_anim("animation.a", 1, "170", SCN_LOOP_REPEAT, 0),
+                               const_anim("animation.b", 1, "-170", SCN_LOOP_REPEAT, 0), &c);
+    c->states[0].blend_time = 0.2f;
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 22, 0, &F)->local_rotation[1], 0.0, 1e-3); /* plain: 0.5·170 − 0.5·170 */
+    fx_run_end(&r);
+    c->states[0].blend_via_shortest_path = true;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fabs(fx_frame_bone(&r, 22, 0, &F)->local_rotation[1]), 180.0, 1e-3);
+    CHECK_NEAR(fx_frame_bone(&r, 24, 0, &F)->local_rotation[1], -170.0, 1e-3);
+    fx_run_end(&r);
+  }
+  /* one transition per frame: A → B → C (all conditions true) takes two frames */
+  {
+    scn_entity *e = fx_entity(&F, "t:hops", G);
+    scn_controller *c = fx_ctrl(&F, "controller.animation.hops", 3);
+    const char *names[3] = {"A", "B", "C"}, *an[3] = {"a", "b", "c"}, *vals[3] = {"1", "2", "3"};
+    for (int s = 0; s < 3; s++) {
+      c->states[s].name = names[s];
+      fx_state_anims(&F, &c->states[s], 1, &an[s], NULL);
+      fx_entity_anim(e, an[s], const_anim(an[s], 0, vals[s], SCN_LOOP_REPEAT, 0), NULL);
+    }
+    int t1[1] = {1}, t2[1] = {2};
+    const char *one[1] = {"1"};
+    fx_state_transitions(&F, &c->states[0], 1, t1, one);
+    fx_state_transitions(&F, &c->states[1], 1, t2, one);
+    fx_animate(&F, e, fx_entity_anim(e, "ctrl", NULL, c), NULL);
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 2.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "B");
+    CHECK_NEAR(fx_frame_bone(&r, 1, 0, &F)->local_rotation[0], 3.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "C");
+    fx_run_end(&r);
+  }
+  /* state variables with remap_curve {0: 0.2, 1: 0.7} driving a weight; clamped at the ends */
+  {
+    scn_entity *e = fx_entity(&F, "t:remap", G);
+    scn_controller *c = fx_ctrl(&F, "controller.animation.remap", 1);
+    c->states[0].name = "default";
+    const char *an[1] = {"walk"}, *w[1] = {"variable.ground_speed_curve"};
+    fx_state_anims(&F, &c->states[0], 1, an, w);
+    scn_state_variable *v = MR_ARENA_NEW(&F.arena, scn_state_variable, 1);
+    v->name = "variable.ground_speed_curve";
+    v->var_id = mol_symtab_variable(F.syms, "variable.ground_speed_curve");
+    v->input = fx_prog(&F, "query.ground_speed");
+    v->curve = MR_ARENA_NEW(&F.arena, scn_curve_point, 2);
+    v->curve[0].x = 0, v->curve[0].y = 0.2f, v->curve[1].x = 1, v->curve[1].y = 0.7f;
+    v->n_curve = 2;
+    c->states[0].variables = v;
+    c->states[0].n_variables = 1;
+    fx_entity_anim(e, "walk", const_anim("animation.walk", 0, "100", SCN_LOOP_REPEAT, 0), NULL);
+    fx_animate(&F, e, fx_entity_anim(e, "ctrl", NULL, c), NULL);
+    float speeds[3] = {0.5f, 2.0f, -1.0f};
+    double expect[3] = {45.0, 70.0, 20.0};
+    for (int i = 0; i < 3; i++) {
+      scn_override q = {"query.ground_speed", speeds[i], NULL};
+      scn_scene_entity pl;
+      memset(&pl, 0, sizeof pl);
+      pl.queries = &q;
+      pl.n_queries = 1;
+      fx_run r;
+      CHECK(fx_run_begin(&F, &r, e, &pl, 20));
+      CHECK_NEAR(fx_frame_bone(&r, 3, 0, &F)->local_rotation[0], expect[i], 1e-4);
+      fx_run_end(&r);
+    }
+  }
+  /* all_animations_finished returns to default; on_entry runs on every entry */
+  {
+    scn_entity *e = fx_entity(&F, "t:graze", G);
+    scn_controller *c = fx_ctrl(&F, "controller.animation.graze", 2);
+    c->states[0].name = "default";
+    c->states[1].name = "grazing";
+    const char *a0[1] = {"walk"}, *a1[1] = {"graze"};
+    fx_state_anims(&F, &c->states[0], 1, a0, NULL);
+    fx_state_anims(&F, &c->states[1], 1, a1, NULL);
+    int t0[1] = {1}, t1[1] = {0};
+    const char *c0[1] = {"query.is_grazing"}, *c1[1] = {"query.all_animations_finished"};
+    fx_state_transitions(&F, &c->states[0], 1, t0, c0);
+    fx_state_transitions(&F, &c->states[1], 1, t1, c1);
+    const mol_program **oe = MR_ARENA_NEW(&F.arena, const mol_program *, 1);
+    oe[0] = fx_prog(&F, "variable.entries = (variable.entries ?? 0) + 1");
+    c->states[1].on_entry = oe;
+    c->states[1].n_on_entry = 1;
+    fx_entity_anim(e, "walk", const_anim("animation.walk", 0, "5", SCN_LOOP_REPEAT, 0), NULL);
+    fx_entity_anim(e, "graze", const_anim("animation.graze", 0, "variable.entries * 10", SCN_LOOP_ONCE, 1.0f), NULL);
+    fx_animate(&F, e, fx_entity_anim(e, "ctrl", NULL, c), NULL);
+    scn_override q = {"query.is_grazing", 1.0f, NULL};
+    scn_scene_entity pl;
+    memset(&pl, 0, sizeof pl);
+    pl.queries = &q;
+    pl.n_queries = 1;
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, &pl, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 10.0, 1e-5);
+    CHECK_STR(r.fr.controllers[0].state, "grazing");
+    fx_frame_bone(&r, 20, 0, &F);
+    CHECK_STR(r.fr.controllers[0].state, "grazing"); /* anim_time 1.0 = L: finished this frame */
+    CHECK_NEAR(r.fr.controllers[0].state_time, 1.0, 1e-5);
+    CHECK_NEAR(fx_frame_bone(&r, 21, 0, &F)->local_rotation[0], 5.0, 1e-5);
+    CHECK_STR(r.fr.controllers[0].state, "default");
+    CHECK_NEAR(fx_frame_bone(&r, 22, 0, &F)->local_rotation[0], 20.0, 1e-5); /* second entry */
+    CHECK_STR(r.fr.controllers[0].state, "grazing");
+    fx_run_end(&r);
+  }
+  /* nested controllers multiply weights: root 0.5 × inner state entry 0.5 × 40 = 10 */
+  {
+    scn_entity *e = fx_entity(&F, "t:nest", G);
+    scn_controller *inner = fx_ctrl(&F, "controller.animation.inner", 1);
+    inner->states[0].name = "default";
+    const char *ia[1] = {"x"}, *iw[1] = {"0.5"};
+    fx_state_anims(&F, &inner->states[0], 1, ia, iw);
+    scn_controller *outer = fx_ctrl(&F, "controller.animation.outer", 1);
+    outer->states[0].name = "default";
+    const char *oa[1] = {"inner"}, *ow[1] = {"0.5"};
+    fx_state_anims(&F, &outer->states[0], 1, oa, ow);
+    fx_entity_anim(e, "x", const_anim("animation.x", 0, "40", SCN_LOOP_REPEAT, 0), NULL);
+    fx_entity_anim(e, "inner", NULL, inner);
+    fx_animate(&F, e, fx_entity_anim(e, "outer", NULL, outer), NULL);
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 10.0, 1e-5);
+    CHECK_INT(r.fr.n_controllers, 2);
+    fx_run_end(&r);
+  }
+  CHECK_INT(F.diags.n_errors, 0);
+  fx_fini(&F);
+  return check_summary("anim.controller");
+}
