@@ -108,8 +108,8 @@ bool img_compare(const img_buf *a, const img_buf *b, int c0, int c1, const img_c
 
 /* A heat-coloured picture of |a − b| over channels [c0, c1): per pixel the largest channel
  * error, times `scale` (scale <= 0: 1 / the image's largest error), clamped to 0..1 and looked
- * up in OIIO's "inferno" colour map. `out` (3 channels R,G,B, malloc'd) holds linear values,
- * so img_write to PNG reproduces the map's colours exactly. */
+ * up in OIIO's "inferno" colour map. `out` (3 channels R,G,B, malloc'd) holds linear values
+ * (OIIO's maps are linear), so img_write to PNG gives the map's published sRGB colours. */
 bool img_diff_heat(const img_buf *a, const img_buf *b, int c0, int c1, float scale, img_buf *out,
                    char *err, size_t errsize);
 

@@ -475,12 +475,12 @@ bool img_diff_heat(const img_buf *a, const img_buf *b, int c0, int c1, float sca
     }
     ImageBuf scaled = ImageBufAlgo::mul(m, s);
     ImageBuf clamped = ImageBufAlgo::clamp(scaled, 0.0f, 1.0f);
-    ImageBuf heat = ImageBufAlgo::color_map(clamped, 0, "inferno");
-    ImageBuf lin = ImageBufAlgo::colorconvert(heat, "sRGB", "linear", false);
-    if (d.has_error() || m.has_error() || scaled.has_error() || clamped.has_error() || heat.has_error() ||
-        lin.has_error() || !lin.initialized()) {
+    // OIIO's named maps hold linear values (inferno's top is (0.97, 0.99, 0.37) = sRGB
+    // (252, 255, 164) decoded), so the result goes to img_write as it is.
+    ImageBuf lin = ImageBufAlgo::color_map(clamped, 0, "inferno");
+    if (d.has_error() || m.has_error() || scaled.has_error() || clamped.has_error() || lin.has_error() || !lin.initialized()) {
       std::string e;
-      for (ImageBuf *ib : {&d, &m, &scaled, &clamped, &heat, &lin}) {
+      for (ImageBuf *ib : {&d, &m, &scaled, &clamped, &lin}) {
         std::string x = ib->geterror();
         if (e.empty()) e = x;
       }

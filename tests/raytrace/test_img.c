@@ -310,7 +310,10 @@ static void test_compare(void) {
   CHECK_INT(heat.nchannels, 3);
   if (heat.data) {
     const float *hot = &heat.data[(1 * W + 6) * 3], *cold = &heat.data[0];
-    CHECK(hot[0] > 0.9f && hot[1] > 0.9f);     /* inferno(1) = pale yellow (252,255,164) */
+    /* inferno(1) = sRGB (252, 255, 164), in linear light (0.973, 1.0, 0.371) */
+    CHECK_NEAR(hot[0], 0.973, 0.01);
+    CHECK_NEAR(hot[1], 1.0, 0.01);
+    CHECK_NEAR(hot[2], 0.371, 0.01);
     CHECK(cold[0] < 0.01f && cold[1] < 0.01f); /* inferno(0) = near black */
   }
   img_buf_free(&heat);
