@@ -56,6 +56,10 @@ typedef struct rt_options {
   bool shadow_catcher;       /* ground transparent except for shadows; default true */
   float ground_albedo[3];    /* default 0.8 grey */
   bool background_visible;   /* camera rays that miss see the environment, alpha stays 0 */
+  bool refit;                /* refit entity BVHs whose topology is unchanged instead of rebuilding.
+                              * Faster for big crowds, but which of two coincident faces wins then
+                              * depends on history, so frame N alone may differ from frame N of a
+                              * sequence: off by default (rebuilds are deterministic) */
   /* Called from worker threads under the renderer's lock after each tile; may be NULL. */
   void (*progress)(void *user, int tiles_done, int tiles_total);
   void *progress_user;

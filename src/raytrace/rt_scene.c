@@ -137,7 +137,7 @@ static void slot_fini(rt_renderer *r, rt_slot *s) {
 /* Commits one entity's posed buffers: refit when the topology is what the BVH holds. */
 static bool slot_commit(rt_slot *s, bool *refit) {
   int nv = s->n_quads * 4;
-  bool same = s->n_quads == s->built_quads && s->n_plain == s->built_plain;
+  bool same = s->r->o.refit && s->n_quads == s->built_quads && s->n_plain == s->built_plain;
   *refit = same;
   for (int k = 0; k < 2; k++) {
     int first = k == 0 ? 0 : s->n_plain, count = k == 0 ? s->n_plain : s->n_quads - s->n_plain;

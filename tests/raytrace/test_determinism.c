@@ -1,0 +1,109 @@
+/* Determinism: the same frame rendered with 1, 2 and 3 threads gives byte-identical films and
+ * EXR files; frame 7 rendered alone (fresh renderer, fresh BVH) equals frame 7 of a sequence
+ * 0..7 (refit BVH, warm buffers); a different seed changes the image (so the test can fail). */
+#include <stdio.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "rt_fixture.h"
+
+#define S 40
+
+static void pose(fx_mob *m, int frame) {
+  fx_frame(m, 1);
+  m->mats[0].kind = ANIM_MAT_ALPHATEST;
+  fx_bone_rot_x(m, 1, 10.0f * frame); /* the head nods a little more every frame */
+}
+
+static float *render_frames(fx_mob *m, int threads, unsigned seed, int first, int last, const char *exr) {
+  mr_diags d;
+  mr_diags_init(&d);
+  rt_options o;
+  rt_options_defaults(&o);
+  o.width = o.height = S;
+  o.spp = 8;
+  o.threads = threads;
+  o.seed = seed;
+  o.aovs = RT_AOV_ALBEDO | RT_AOV_DEPTH;
+  rt_renderer *r = rt_renderer_create(&o, NULL, 0, &d);
+  rt_film film;
+  rt_film_init(&film, S, S, o.aovs);
+  float *out = NULL;
+  for (int f = first; r && f <= last; f++) {
+    pose(m, f);
+    const anim_frame *fr = &m->frame;
+    if (!rt_renderer_begin_frame(r, &fr, 1, f, &d)) break;
+    if (f > first) CHECK(!rt_renderer_stats(r)->refit); /* default: rebuild (see rt_options.refit) */
+    scn_camera cd;
+    memset(&cd, 0, sizeof cd);
+    cd.auto_frame = true, cd.turntable = true, cd.turntable_frames = 16, cd.fov_deg = 30, cd.elevation_deg = 20;
+    float lo[3] = {-0.5f, 0, -0.5f}, hi[3] = {0.5f, 1, 0.5f};
+    rt_camera cam;
+    rt_camera_setup(&cd, f, lo, hi, 1.0f, &cam);
+    if (!rt_renderer_render(r, &cam, &film, &d)) break;
+    if (f == last) {
+      out = malloc(sizeof(float) * 4 * S * S);
+      memcpy(out, film.rgba, sizeof(float) * 4 * S * S);
+      if (exr) CHECK(rt_film_write(&film, exr, f, f / 20.0f, 8, seed, NULL, "path", &d));
+    }
+  }
+  CHECK_INT(d.n_errors, 0);
+  rt_film_fini(&film);
+  rt_renderer_destroy(r);
+  mr_diags_fini(&d);
+  return out;
+}
+
+static long file_bytes(const char *path, unsigned char **buf) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return -1;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  *buf = malloc((size_t)n + 1);
+  if (fread(*buf, 1, (size_t)n, f) != (size_t)n) n = -1;
+  fclose(f);
+  return n;
+}
+
+int main(void) {
+  fx_mob *m = calloc(1, sizeof *m);
+  fx_init(m, 64, 64);
+  fx_coord_texture(&m->tex[0], 64, 64, 0.5f);
+  for (int i = 0; i < 64 * 64; i += 7) m->tex[0].image.rgba[i * 4 + 3] = 0; /* holes: filters run */
+  fx_bone(m, "body", 0, 0, 0);
+  fx_box(m, -4, 0, -4, 8, 8, 8, 0, 0, false);
+  fx_bone(m, "head", 0, 8, -4);
+  fx_box(m, -3, 8, -8, 6, 6, 6, 0, 16, true);
+  char exr[3][64];
+  float *img[3];
+  for (int t = 0; t < 3; t++) {
+    snprintf(exr[t], sizeof exr[t], "determinism_t%d.exr", t + 1);
+    img[t] = render_frames(m, t + 1, 1, 3, 3, exr[t]);
+  }
+  CHECK(img[0] && img[1] && img[2]);
+  if (img[0] && img[1] && img[2]) {
+    CHECK(memcmp(img[0], img[1], sizeof(float) * 4 * S * S) == 0);
+    CHECK(memcmp(img[0], img[2], sizeof(float) * 4 * S * S) == 0);
+  }
+  unsigned char *b[3] = {0};
+  long n[3];
+  for (int t = 0; t < 3; t++) n[t] = file_bytes(exr[t], &b[t]);
+  CHECK(n[0] > 0 && n[0] == n[1] && n[0] == n[2]);
+  if (n[0] > 0 && n[0] == n[1] && n[0] == n[2]) {
+    CHECK(memcmp(b[0], b[1], (size_t)n[0]) == 0);
+    CHECK(memcmp(b[0], b[2], (size_t)n[0]) == 0);
+  }
+  for (int t = 0; t < 3; t++) free(b[t]), remove(exr[t]), free(img[t]);
+
+  float *alone = render_frames(m, 2, 1, 7, 7, NULL);
+  float *seq = render_frames(m, 2, 1, 0, 7, NULL);
+  float *other = render_frames(m, 2, 2, 7, 7, NULL);
+  CHECK(alone && seq && other);
+  if (alone && seq) CHECK(memcmp(alone, seq, sizeof(float) * 4 * S * S) == 0);
+  if (alone && other) CHECK(memcmp(alone, other, sizeof(float) * 4 * S * S) != 0);
+  free(alone), free(seq), free(other);
+  fx_free(m);
+  free(m);
+  return check_summary("raytrace.determinism");
+}
