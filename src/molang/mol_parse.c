@@ -245,10 +245,14 @@ static void subexpr(mol_parser *P, expdesc *e, int limit);
 static void statement_list(mol_parser *P, mol_tok until);
 static bool statement(mol_parser *P, expdesc *e);
 
+/* Nesting levels: parentheses, braces, argument lists, array indexes, unary operators and
+ * the operands of the right-associative ?: and ??. Left-associative chains (`1+1+1…`) do not
+ * nest, so the C recursion of the parser is bounded by a constant times MOL_MAX_DEPTH. */
 static void enter_level(mol_parser *P, size_t pos) {
-  if (++P->depth > MOL_MAX_DEPTH + 1)
+  if (++P->depth > MOL_MAX_DEPTH)
     error_at(P, MOL_E_TOO_DEEP, pos, "expression nested too deeply (limit is %d levels)", MOL_MAX_DEPTH);
 }
+static void leave_level(mol_parser *P) { P->depth--; }
 
 /* args -> '(' [ expr { ',' expr } ] ')'   (each argument left on the stack) */
 static int call_args(mol_parser *P, bool *all_const, int *mark) {
@@ -257,6 +261,7 @@ static int call_args(mol_parser *P, bool *all_const, int *mark) {
   int n = 0;
   *all_const = true;
   *mark = P->fs.ncode;
+  enter_level(P, open);
   if (P->tk.t != TK_RPAREN) {
     do {
       if (n == MOL_MAX_ARGS)
@@ -273,6 +278,7 @@ static int call_args(mol_parser *P, bool *all_const, int *mark) {
     error_expected(P, "',' or ')'");
   }
   next(P);
+  leave_level(P);
   return n;
 }
 
@@ -363,6 +369,7 @@ static void query(mol_parser *P, expdesc *e, const char *canon, size_t clen, siz
 /* loop -> 'loop' '(' expr ',' expr ')' */
 static void loop_stat(mol_parser *P, expdesc *e, size_t pos) {
   next(P);
+  enter_level(P, pos);
   check_next(P, TK_LPAREN, "'(' after 'loop'");
   expdesc c;
   expr(P, &c);
@@ -385,6 +392,7 @@ static void loop_stat(mol_parser *P, expdesc *e, size_t pos) {
   molK_patch(&P->fs, test, test + 1, exit);
   jump_list_patch(P, lc.breaks, exit);
   emit(P, OP_POP, 1, -1); /* the counter */
+  leave_level(P);
   init_exp(e, E_NUM, pos);
   e->num = 0.0f;
 }
@@ -392,6 +400,7 @@ static void loop_stat(mol_parser *P, expdesc *e, size_t pos) {
 /* for_each -> 'for_each' '(' name ',' expr ',' expr ')' */
 static void for_each_stat(mol_parser *P, expdesc *e, size_t pos) {
   next(P);
+  enter_level(P, pos);
   check_next(P, TK_LPAREN, "'(' after 'for_each'");
   expdesc var;
   subexpr(P, &var, 100); /* a primary only */
@@ -417,6 +426,7 @@ static void for_each_stat(mol_parser *P, expdesc *e, size_t pos) {
   int exit = P->fs.ncode;
   molK_patch(&P->fs, each, each + 2, exit);
   jump_list_patch(P, lc.breaks, exit);
+  leave_level(P);
   init_exp(e, E_NUM, pos);
   e->num = 0.0f;
 }
@@ -441,7 +451,9 @@ static void name_exp(mol_parser *P, expdesc *e) {
   if (is_keyword(P, "return") || is_keyword(P, "break") || is_keyword(P, "continue")) {
     /* as in Mojang's documentation: `(v.y > 20) ? break;` — a jump used as an operand */
     expdesc unused;
+    enter_level(P, t.pos);
     statement(P, &unused);
+    leave_level(P);
     init_exp(e, E_NUM, t.pos); /* never read: control left */
     return;
   }
@@ -486,6 +498,7 @@ static void name_exp(mol_parser *P, expdesc *e) {
       if (P->tk.t != TK_LBRACKET) error_expected(P, "'[' after an array name");
       size_t open = P->tk.pos;
       next(P);
+      enter_level(P, open);
       expdesc idx;
       expr(P, &idx);
       discharge(P, &idx, false);
@@ -494,6 +507,7 @@ static void name_exp(mol_parser *P, expdesc *e) {
         error_expected(P, "']'");
       }
       next(P);
+      leave_level(P);
       emit(P, OP_ARRAY, strk(P, aname), 0);
       init_exp(e, E_CODE, t.pos);
       return;
@@ -518,6 +532,7 @@ static void primary(mol_parser *P, expdesc *e) {
     case TK_NAME: name_exp(P, e); break;
     case TK_LPAREN: {
       next(P);
+      enter_level(P, pos);
       expr(P, e);
       e->name = false;
       if (P->tk.t != TK_RPAREN) {
@@ -525,16 +540,19 @@ static void primary(mol_parser *P, expdesc *e) {
         error_expected(P, "')'");
       }
       next(P);
+      leave_level(P);
       break;
     }
     case TK_LBRACE: {
       next(P);
+      enter_level(P, pos);
       statement_list(P, TK_RBRACE);
       if (P->tk.t != TK_RBRACE) {
         if (P->tk.t == TK_EOF) error_at(P, MOL_E_SYNTAX, pos, "unclosed '{'");
         error_expected(P, "';' or '}'");
       }
       next(P);
+      leave_level(P);
       init_exp(e, E_NUM, pos); /* a block's value is 0.0 */
       e->num = 0.0f;
       break;
@@ -604,9 +622,12 @@ static void assignment(mol_parser *P, expdesc *e) {
       error_at(P, MOL_E_ASSIGN, e->pos, "cannot assign to a query (only variable., temp. and context. names)");
     error_at(P, MOL_E_ASSIGN, P->tk.pos, "cannot assign to this expression (only variable., temp. and context. names)");
   }
+  size_t at = P->tk.pos;
   next(P);
+  enter_level(P, at);
   expdesc rhs;
   expr(P, &rhs);
+  leave_level(P);
   bool copy = rhs.k == E_LOAD && rhs.name && rhs.op == e->op && rhs.op != OP_LOADC;
   int src = rhs.arg;
   discharge(P, &rhs, false);
@@ -630,6 +651,7 @@ static void ternary(mol_parser *P, expdesc *e) {
   discharge(P, e, false);
   int jf = emit(P, OP_JMPF, 0, -1);
   int base = P->fs.sp;
+  enter_level(P, P->tk.pos);
   expdesc a;
   expr(P, &a);
   discharge(P, &a, false);
@@ -644,17 +666,19 @@ static void ternary(mol_parser *P, expdesc *e) {
   }
   discharge(P, &b, false);
   molK_patch(&P->fs, jend, jend + 1, P->fs.ncode);
+  leave_level(P);
 }
 
 /* subexpr -> (unop subexpr | primary [ '=' expr ]) { binop subexpr }
  * where binop is any binary operator with a left priority higher than `limit`. */
 static void subexpr(mol_parser *P, expdesc *e, int limit) {
   size_t pos = P->tk.pos;
-  enter_level(P, pos);
   if (P->tk.t == TK_MINUS || P->tk.t == TK_NOT) {
     bool neg = P->tk.t == TK_MINUS;
     next(P);
+    enter_level(P, pos);
     subexpr(P, e, UNARY_PRIORITY);
+    leave_level(P);
     if (e->k == E_NUM && molK_fold_ok(e->num) && !(neg && e->num == 0.0f)) {
       e->num = neg ? -e->num : (float)(e->num == 0.0f);
     } else if (e->k == E_STR && !neg) {
@@ -685,7 +709,9 @@ static void subexpr(mol_parser *P, expdesc *e, int limit) {
       int j = emit(P, OP_COALESCE, 0, 0);
       P->fs.sp--; /* the NULL is popped on the path that evaluates the right side */
       expdesc r;
+      enter_level(P, oppos);
       subexpr(P, &r, priority[op].right);
+      leave_level(P);
       discharge(P, &r, false);
       molK_patch(&P->fs, j, j + 1, P->fs.ncode);
       init_exp(e, E_CODE, pos);
@@ -747,12 +773,10 @@ static void subexpr(mol_parser *P, expdesc *e, int limit) {
         continue;
       }
     }
-    (void)oppos;
     discharge(P, &r, false);
     emit(P, code, 0, -1);
     init_exp(e, E_CODE, pos);
   }
-  P->depth--;
 }
 
 static void expr(mol_parser *P, expdesc *e) { subexpr(P, e, 0); }
@@ -824,20 +848,19 @@ static void program(mol_parser *P) {
     emit(P, OP_RET, 0, -1);
     return;
   }
-  expdesc e;
-  bool value = statement(P, &e);
-  if (P->tk.t == TK_EOF && value) { /* a simple expression */
-    discharge(P, &e, false);
-    emit(P, OP_RET, 0, -1);
-    return;
+  if (P->tk.t != TK_SEMI) {
+    expdesc e;
+    bool value = statement(P, &e);
+    if (P->tk.t == TK_EOF && value) { /* a simple expression */
+      discharge(P, &e, false);
+      emit(P, OP_RET, 0, -1);
+      return;
+    }
+    if (value) drop(P, &e);
+    if (P->tk.t != TK_EOF && P->tk.t != TK_SEMI) error_expected(P, "';'");
   }
-  if (value) drop(P, &e);
-  if (P->tk.t != TK_EOF) {
-    if (P->tk.t != TK_SEMI) error_expected(P, "';'");
-    next(P);
-    statement_list(P, TK_EOF);
-    if (P->tk.t != TK_EOF) error_unexpected(P);
-  }
+  statement_list(P, TK_EOF);
+  if (P->tk.t != TK_EOF) error_unexpected(P);
   emit(P, OP_PUSHK, numk(P, 0.0f), 1);
   emit(P, OP_RET, 0, -1);
 }

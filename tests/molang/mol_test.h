@@ -21,7 +21,7 @@ typedef struct mt_env {
 /* Fake queries: query.anim_time = 0.75, query.life_time = 2, query.is_baby = 1,
  * query.variant = 5, query.get_name = 'toast', query.add(a, b) = a + b,
  * query.count_args(...) = nargs, query.bone_origin('x').y = 3 (member y) else 1,
- * query.unknown_here returns NULL (unbound). Everything else has no handler. */
+ * query.id(x) = x, query.unknown_here returns NULL (unbound). Everything else has no handler. */
 static mol_value mt_query(void *user, const mol_call *call) {
   mt_env *e = user;
   const char *n = mol_symtab_query_name(e->syms, call->query_id);
@@ -31,6 +31,7 @@ static mol_value mt_query(void *user, const mol_call *call) {
   if (strcmp(n, "query.variant") == 0) return mol_num(5.0f);
   if (strcmp(n, "query.get_name") == 0) return mol_str("toast");
   if (strcmp(n, "query.add") == 0 && call->nargs == 2) return mol_num(call->args[0].num + call->args[1].num);
+  if (strcmp(n, "query.id") == 0 && call->nargs == 1) return call->args[0];
   if (strcmp(n, "query.count_args") == 0) return mol_num((float)call->nargs);
   if (strcmp(n, "query.is_name") == 0 && call->nargs == 1 && call->args[0].kind == MOL_STR)
     return mol_num(strcmp(call->args[0].str, "Steve") == 0 ? 1.0f : 0.0f);
@@ -46,7 +47,7 @@ static inline void mt_init(mt_env *e) {
   mr_diags_init(&e->diags);
   static const char *const known[] = {"query.anim_time", "query.life_time", "query.is_baby", "query.variant",
                                       "query.get_name", "query.add", "query.count_args", "query.is_name",
-                                      "query.bone_origin", "query.unknown_here"};
+                                      "query.bone_origin", "query.unknown_here", "query.id"};
   for (size_t i = 0; i < sizeof known / sizeof known[0]; i++) {
     int id = mol_symtab_query(e->syms, known[i]);
     if (id >= 0 && id < 256) e->queries[id] = mt_query;

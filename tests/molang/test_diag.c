@@ -137,6 +137,27 @@ static void depth_limits(mt_env *e) {
   s = repeat("q.add(1, ", 100, "0", ")");
   EXPECT_NUM(e, s, 100);
   free(s);
+  /* every construct that nests counts: assignments, jumps, loops */
+  s = repeat("v.a = ", 100, "1", "");
+  EXPECT_NUM(e, s, 1);
+  free(s);
+  s = repeat("v.a = ", 5000, "1", "");
+  CHECK(!mt_compile(e, s) && e->diags.count == 1 && e->diags.items[0].code == MOL_E_TOO_DEEP);
+  free(s);
+  s = repeat("return ", 5000, "1", "");
+  CHECK(!mt_compile(e, s) && e->diags.count == 1 && e->diags.items[0].code == MOL_E_TOO_DEEP);
+  free(s);
+  s = repeat("loop(1, ", 100, "{t.n = (t.n ?? 0) + 1;}", ")");
+  char *s2 = malloc(strlen(s) + 32);
+  sprintf(s2, "%s; return t.n;", s);
+  EXPECT_NUM(e, s2, 1);
+  free(s), free(s2);
+  s = repeat("loop(1, ", 3000, "1", ")");
+  CHECK(!mt_compile(e, s) && e->diags.count == 1 && e->diags.items[0].code == MOL_E_TOO_DEEP);
+  free(s);
+  s = repeat("math.abs(", 3000, "1", ")");
+  CHECK(!mt_compile(e, s) && e->diags.count == 1 && e->diags.items[0].code == MOL_E_TOO_DEEP);
+  free(s);
   s = repeat("[", 50000, "", ""); /* garbage stops at the first token */
   CHECK(!mt_compile(e, s) && e->diags.count == 1);
   free(s);
