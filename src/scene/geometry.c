@@ -637,7 +637,9 @@ static geo_model *build_model(geo_set *s, gd_geo *g) {
   m->file = g->file;
   m->format_version = g->format_version;
   if (!g->has_tw || !g->has_th) {
-    float def = g->legacy ? 64 : 16;
+    /* BB assumes 16×16 for modern files, but vanilla's undeclared modern geometries
+     * (snow_golem.geo.json, villager_v2.geo.json) use UVs up to 64: 64×64 for every version */
+    float def = 64;
     scn_diag_where(s->diags, MR_WARNING, SCN_W_NO_TEXTURE_SIZE, &g->where,
                    "geometry \"%s\" declares no texture size: %gx%g assumed", g->identifier, def, def);
     if (!g->has_tw) g->tw = def;
@@ -668,14 +670,14 @@ static geo_model *build_model(geo_set *s, gd_geo *g) {
     if (!g->bones[i].has_parent || !g->bones[i].parent[0]) continue;
     int p = draft_find_bone(g, g->bones[i].parent);
     if (p < 0 || p == i) {
-      if (p == i)
-        scn_diag_where(s->diags, MR_ERROR, SCN_E_PARENT_CYCLE, &g->bones[i].parent_where,
-                       "bone \"%s\" of geometry \"%s\" is its own parent", g->bones[i].name, g->identifier);
+      if (p == i) /* vanilla pufferfish_v1.0.geo.json geometry.pufferfish.mid: "body" parent "body" */
+        scn_diag_where(s->diags, MR_WARNING, SCN_W_SELF_PARENT, &g->bones[i].parent_where,
+                       "bone \"%s\" of geometry \"%s\" names itself as parent: treated as a root", g->bones[i].name,
+                       g->identifier);
       else
         scn_diag_where(s->diags, MR_WARNING, SCN_W_UNKNOWN_PARENT, &g->bones[i].parent_where,
                        "bone \"%s\" of geometry \"%s\" names parent \"%s\", which is not a bone of it: treated as a root",
                        g->bones[i].name, g->identifier, g->bones[i].parent);
-      if (p == i) goto fail;
       continue;
     }
     par[i] = p;

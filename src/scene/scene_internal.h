@@ -37,6 +37,8 @@ enum {
   SCN_W_UV_ROTATION = 3109,     /* uv_rotation not a multiple of 90 */
   SCN_E_BAD_GEOMETRY = 3110,    /* a geometry object that is not usable (no identifier, ...) */
   SCN_W_BAD_POLY = 3111,
+  SCN_W_SELF_PARENT = 3112,     /* a bone naming itself as parent: treated as a root */
+  SCN_W_AXIS_FORM = 3207,       /* legacy [{"y": ...}, ...] channel form: per-axis values summed */
   /* animations and controllers (32xx) */
   SCN_E_BAD_KEYTIME = 3201,     /* keyframe time that is not a number */
   SCN_W_DUPLICATE_KEY = 3202,   /* two keyframes at the same time */
@@ -127,8 +129,36 @@ scn_animation **scn_animations_read(scn_load *L, const cJSON *root, int *n);
 scn_controller **scn_controllers_read(scn_load *L, const cJSON *root, int *n);
 scn_render_controller **scn_render_controllers_read(scn_load *L, const cJSON *root, int *n);
 
+/* Client entities and attachables: read per file into drafts, resolved once every file of the
+ * stack is loaded (so references may point anywhere in the stack). */
+typedef struct scn_entity_draft scn_entity_draft;
+scn_entity_draft *scn_entity_read(scn_load *L, const cJSON *root, bool attachable);
+const char *scn_entity_draft_identifier(const scn_entity_draft *d);
+const int *scn_entity_draft_version(const scn_entity_draft *d);
+const scn_where *scn_entity_draft_where(const scn_entity_draft *d);
+
+typedef struct scn_resolver {
+  void *user;
+  mr_arena *arena;
+  mr_diags *diags;
+  const geo_model *(*geometry)(void *user, const char *id);
+  const scn_animation *(*animation)(void *user, const char *id);
+  const scn_controller *(*controller)(void *user, const char *id);
+  const scn_render_controller *(*render_controller)(void *user, const char *id);
+  /* Finds or creates the texture record of a reference (never NULL; a placeholder when missing). */
+  const scn_texture *(*texture)(void *user, const char *ref, int pack, const scn_where *w);
+} scn_resolver;
+/* Resolves every reference (warnings for missing targets) into the final entity. */
+scn_entity *scn_entity_resolve(scn_entity_draft *d, const scn_resolver *r);
+/* Parses "1.8.0" / [1,8,0] into out[3]; false if not a version. */
+bool scn_version_parse(const cJSON *v, int out[3]);
+int scn_version_cmp(const int a[3], const int b[3]);
+
 /* Compiles one Molang string (NULL on error, pushed). `node` locates it for diagnostics. */
 const mol_program *scn_compile(scn_load *L, const cJSON *node, const char *src);
+/* Statements: a string or an array of strings, compiled in order; entries whose braces do not
+ * balance are joined with the following ones. skip_commands drops `@s event` / `/command`. */
+const mol_program **scn_statements_read(scn_load *L, const cJSON *v, int *n, bool skip_commands);
 /* A number or a Molang string as scn_expr (constants folded through mol_program_constant). */
 bool scn_expr_read(scn_load *L, const cJSON *v, scn_expr *out);
 

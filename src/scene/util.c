@@ -146,3 +146,107 @@ void scn_map_sort(scn_map *m) {
   free(t);
   map_rehash(m);
 }
+
+/* ---- Molang ------------------------------------------------------------------------------ */
+
+const mol_program *scn_compile(scn_load *L, const cJSON *node, const char *src) {
+  mol_origin o = {0};
+  char path[512];
+  o.file = L->display;
+  if (node && L->doc) {
+    scn_json_path(L->doc, node, path, sizeof path);
+    o.json_path = path[0] ? path : NULL;
+    if (scn_json_pos(L->doc, node, false, &o.line, &o.col) && cJSON_IsString(node)) o.col++; /* past the quote */
+  }
+  return mol_compile(L->syms, L->arena, src, strlen(src), &o, L->diags);
+}
+
+bool scn_expr_read(scn_load *L, const cJSON *v, scn_expr *out) {
+  out->prog = NULL;
+  out->value = 0;
+  if (cJSON_IsNumber(v) || cJSON_IsBool(v)) return scn_json_number(L->doc, L->diags, v, &out->value);
+  if (!cJSON_IsString(v)) {
+    scn_json_diag(L->doc, L->diags, MR_ERROR, SCN_E_TYPE, v, "expected a number or a Molang string, found %s",
+                  scn_json_type_name(v));
+    return false;
+  }
+  if (scn_json_parse_float(v->valuestring, &out->value)) return true;
+  const mol_program *p = scn_compile(L, v, v->valuestring);
+  if (!p) return false;
+  float c;
+  if (mol_program_constant(p, &c)) out->value = c;
+  else out->prog = p;
+  return true;
+}
+
+/* Brace balance of a Molang fragment, ignoring 'string literals'. */
+static int brace_balance(const char *s) {
+  int b = 0;
+  bool str = false;
+  for (; *s; s++) {
+    if (*s == '\'') str = !str;
+    else if (!str && *s == '{') b++;
+    else if (!str && *s == '}') b--;
+  }
+  return b;
+}
+
+const mol_program **scn_statements_read(scn_load *L, const cJSON *v, int *n, bool skip_commands) {
+  *n = 0;
+  if (!v) return NULL;
+  if (!cJSON_IsArray(v) && !cJSON_IsString(v)) {
+    scn_json_diag(L->doc, L->diags, MR_ERROR, SCN_E_TYPE, v, "expected a Molang string or an array of them, found %s",
+                  scn_json_type_name(v));
+    return NULL;
+  }
+  int cap = cJSON_IsArray(v) ? cJSON_GetArraySize(v) : 1;
+  const mol_program **out = MR_ARENA_NEW(L->arena, const mol_program *, cap > 0 ? cap : 1);
+  if (!out) return NULL;
+  const cJSON *c = cJSON_IsArray(v) ? v->child : v;
+  while (c) {
+    if (!cJSON_IsString(c)) {
+      scn_json_diag(L->doc, L->diags, MR_ERROR, SCN_E_TYPE, c, "expected a Molang string, found %s", scn_json_type_name(c));
+      c = cJSON_IsArray(v) ? c->next : NULL;
+      continue;
+    }
+    const char *s = c->valuestring;
+    while (*s == ' ' || *s == '\t') s++;
+    if (skip_commands && (s[0] == '@' || s[0] == '/')) {
+      scn_json_diag(L->doc, L->diags, MR_NOTE, SCN_W_COMMAND, c, "event or command \"%s\" skipped (offline rendering)", s);
+      c = cJSON_IsArray(v) ? c->next : NULL;
+      continue;
+    }
+    /* a block opened in one entry continues in the following ones (vanilla husk.entity.json
+     * pre_animation: "(v.x) ? {", "  t.a = 1;", "};"): join until the braces balance */
+    const cJSON *first = c;
+    int bal = brace_balance(c->valuestring);
+    const cJSON *last = c;
+    size_t total = strlen(c->valuestring);
+    while (bal > 0 && cJSON_IsArray(v) && last->next && cJSON_IsString(last->next)) {
+      last = last->next;
+      total += 1 + strlen(last->valuestring);
+      bal += brace_balance(last->valuestring);
+    }
+    const mol_program *p;
+    if (last == first) {
+      p = scn_compile(L, c, c->valuestring);
+    } else {
+      char *buf = malloc(total + 1);
+      if (!buf) return out;
+      size_t o = 0;
+      for (const cJSON *k = first;; k = k->next) {
+        size_t m = strlen(k->valuestring);
+        memcpy(buf + o, k->valuestring, m);
+        o += m;
+        if (k == last) break;
+        buf[o++] = ' ';
+      }
+      buf[o] = 0;
+      p = scn_compile(L, first, buf);
+      free(buf);
+    }
+    if (p) out[(*n)++] = p;
+    c = cJSON_IsArray(v) ? last->next : NULL;
+  }
+  return out;
+}

@@ -1,0 +1,592 @@
+/* pack.c — the pack stack: folder discovery (recursive, sorted, by folder not suffix), path
+ * confinement (realpath of every file opened must stay below its pack root), identifier
+ * indices with later-pack-wins, min_engine_version selection (§1.5), entity resolution, and
+ * texture resolution (.tga .png .jpg .jpeg) with on-demand decoding and texture sets. */
+#include <dirent.h>
+#include <errno.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "pack.h"
+#include "scene_internal.h"
+#include "texture_internal.h"
+
+#define SCN_MAX_FILES 100000
+#define SCN_MAX_DIR_DEPTH 32
+#define SCN_MAX_PATH 4096
+
+typedef struct slot {
+  void *obj;
+  int pack;
+  const char *file;
+} slot;
+
+typedef struct ent_cand {
+  scn_entity_draft *d;
+  int pack;
+  struct ent_cand *next;
+} ent_cand;
+
+typedef struct tex_rec {
+  scn_texture t;  /* first member: a const scn_texture * points here */
+  int pack;       /* pack the file was found in, -1 for none */
+  bool loaded;
+} tex_rec;
+
+struct scn_pack {
+  mr_arena arena;
+  mol_symtab *syms;
+  int n_roots;
+  char **roots;    /* realpath of each pack */
+  char **names;    /* as given, for diagnostics */
+  int engine[3];   /* top pack's manifest */
+  bool has_engine;
+  geo_set *geos;
+  scn_map anims, ctrls, rcs, cands, ents, texs;
+  const scn_entity **ent_sorted;
+  int n_ents;
+  scn_image placeholder;
+  float placeholder_px[SCN_PLACEHOLDER_SIZE * SCN_PLACEHOLDER_SIZE * 4];
+  mr_diags *diags; /* during open only */
+};
+
+/* ---- paths and confinement --------------------------------------------------------------- */
+
+static bool inside(const char *root, const char *real) {
+  size_t n = strlen(root);
+  return strncmp(root, real, n) == 0 && (real[n] == '/' || real[n] == 0);
+}
+
+/* A pack-relative reference must be relative, without `..` components or backslashes. */
+static bool safe_ref(const char *ref) {
+  if (!ref[0] || ref[0] == '/' || strchr(ref, '\\')) return false;
+  const char *s = ref;
+  while (*s) {
+    const char *e = strchr(s, '/');
+    size_t n = e ? (size_t)(e - s) : strlen(s);
+    if (n == 2 && s[0] == '.' && s[1] == '.') return false;
+    if (!e) break;
+    s = e + 1;
+  }
+  return true;
+}
+
+typedef enum { FOUND, MISSING, ESCAPES } lookup;
+
+/* root/rel(+ext) exists, and its realpath stays inside root. real receives the resolved path. */
+static lookup find_in_pack(const char *root, const char *rel, const char *ext, char *real) {
+  char full[SCN_MAX_PATH];
+  if (snprintf(full, sizeof full, "%s/%s%s", root, rel, ext) >= (int)sizeof full) return MISSING;
+  struct stat st;
+  if (stat(full, &st) != 0 || !S_ISREG(st.st_mode)) {
+    struct stat lst; /* a dangling symlink is refused, not missing */
+    if (lstat(full, &lst) == 0 && S_ISLNK(lst.st_mode)) return ESCAPES;
+    return MISSING;
+  }
+  if (!realpath(full, real)) return MISSING;
+  return inside(root, real) ? FOUND : ESCAPES;
+}
+
+typedef struct file_list {
+  char **rel;
+  int n, cap;
+} file_list;
+
+static int str_cmp(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+static bool ends_json(const char *name) {
+  size_t n = strlen(name);
+  return n >= 5 && (strcmp(name + n - 5, ".json") == 0 || strcmp(name + n - 5, ".JSON") == 0);
+}
+
+/* Every *.json below root/rel, recursively; symlinks leaving the root are refused. */
+static void walk(scn_pack *p, const char *root, const char *rel, int depth, file_list *out) {
+  char dir[SCN_MAX_PATH];
+  snprintf(dir, sizeof dir, "%s/%s", root, rel);
+  DIR *d = opendir(dir);
+  if (!d) return;
+  struct dirent *de;
+  while ((de = readdir(d)) != NULL) {
+    if (de->d_name[0] == '.' && (de->d_name[1] == 0 || (de->d_name[1] == '.' && de->d_name[2] == 0))) continue;
+    char sub[SCN_MAX_PATH], full[SCN_MAX_PATH];
+    if (snprintf(sub, sizeof sub, "%s/%s", rel, de->d_name) >= (int)sizeof sub) continue;
+    if (snprintf(full, sizeof full, "%s/%s", root, sub) >= (int)sizeof full) continue;
+    struct stat lst, st;
+    if (lstat(full, &lst) != 0) continue;
+    if (S_ISLNK(lst.st_mode)) {
+      char real[PATH_MAX];
+      if (!realpath(full, real) || !inside(root, real)) {
+        mr_error(p->diags, SCN_E_PATH_ESCAPE, &(mr_loc){.file = full},
+                 "symbolic link leads outside the pack root %s: refused", root);
+        continue;
+      }
+    }
+    if (stat(full, &st) != 0) continue;
+    if (S_ISDIR(st.st_mode)) {
+      if (depth >= SCN_MAX_DIR_DEPTH) {
+        mr_error(p->diags, SCN_E_LIMIT, &(mr_loc){.file = full}, "folders nested deeper than %d: not searched",
+                 SCN_MAX_DIR_DEPTH);
+        continue;
+      }
+      walk(p, root, sub, depth + 1, out);
+    } else if (S_ISREG(st.st_mode) && ends_json(de->d_name)) {
+      if (out->n >= SCN_MAX_FILES) {
+        mr_error(p->diags, SCN_E_LIMIT, &(mr_loc){.file = full}, "more than %d files in one folder tree (limit)",
+                 SCN_MAX_FILES);
+        break;
+      }
+      if (out->n == out->cap) {
+        int nc = out->cap ? out->cap * 2 : 64;
+        char **r = realloc(out->rel, (size_t)nc * sizeof *r);
+        if (!r) break;
+        out->rel = r;
+        out->cap = nc;
+      }
+      out->rel[out->n++] = strdup(sub);
+    }
+  }
+  closedir(d);
+}
+
+/* ---- loading one file ---------------------------------------------------------------------- */
+
+typedef enum kind { K_ENTITY, K_ATTACHABLE, K_MODELS, K_ANIMS, K_CTRLS, K_RCS, K_KINDS } kind;
+static const char *const kind_dir[K_KINDS] = {"entity", "attachables", "models", "animations", "animation_controllers",
+                                              "render_controllers"};
+
+static void put_slot(scn_pack *p, scn_map *m, const char *what, void *obj, const char *id, int pack, const char *file,
+                     const scn_where *w) {
+  void **old = scn_map_find(m, id);
+  slot *s = MR_ARENA_NEW(&p->arena, slot, 1);
+  if (!s) return;
+  *s = (slot){obj, pack, file};
+  if (old) {
+    slot *o = *old;
+    if (o->pack == pack)
+      scn_diag_where(p->diags, MR_WARNING, SCN_W_DUPLICATE_ID, w, "%s \"%s\" is also defined in %s: this later file is used",
+                     what, id, o->file);
+    *old = s;
+    return;
+  }
+  scn_map_put(m, id, s);
+}
+
+static void load_file(scn_pack *p, int pack, kind k, const char *rel) {
+  char real[PATH_MAX];
+  lookup l = find_in_pack(p->roots[pack], rel, "", real);
+  char display[SCN_MAX_PATH];
+  snprintf(display, sizeof display, "%s/%s", p->names[pack], rel);
+  if (l != FOUND) {
+    if (l == ESCAPES)
+      mr_error(p->diags, SCN_E_PATH_ESCAPE, &(mr_loc){.file = display}, "file resolves outside the pack root: refused");
+    return;
+  }
+  scn_json *j = scn_json_load(real, display, p->diags);
+  if (!j) return;
+  scn_load L = {&p->arena, p->syms, p->diags, j, mr_arena_strdup(&p->arena, rel), mr_arena_strdup(&p->arena, display),
+                pack};
+  const cJSON *root = scn_json_root(j);
+  int n = 0;
+  switch (k) {
+  case K_ENTITY:
+  case K_ATTACHABLE: {
+    /* an entity folder may hold either kind; the top-level key decides */
+    bool att = scn_json_get(root, "minecraft:attachable") != NULL ||
+               (k == K_ATTACHABLE && !scn_json_get(root, "minecraft:client_entity"));
+    scn_entity_draft *d = scn_entity_read(&L, root, att);
+    if (!d) break;
+    ent_cand *c = MR_ARENA_NEW(&p->arena, ent_cand, 1);
+    if (!c) break;
+    c->d = d;
+    c->pack = pack;
+    void **old = scn_map_find(&p->cands, scn_entity_draft_identifier(d));
+    if (old) { /* append: file order within the list is load order */
+      ent_cand *t = *old;
+      while (t->next) t = t->next;
+      t->next = c;
+    } else {
+      scn_map_put(&p->cands, scn_entity_draft_identifier(d), c);
+    }
+    break;
+  }
+  case K_MODELS: geo_set_add(p->geos, &L, root); break;
+  case K_ANIMS: {
+    scn_animation **a = scn_animations_read(&L, root, &n);
+    for (int i = 0; i < n; i++) {
+      scn_where w = scn_where_of(&L, scn_json_get(scn_json_get(root, "animations"), a[i]->identifier));
+      put_slot(p, &p->anims, "animation", a[i], a[i]->identifier, pack, L.rel, &w);
+    }
+    break;
+  }
+  case K_CTRLS: {
+    scn_controller **c = scn_controllers_read(&L, root, &n);
+    for (int i = 0; i < n; i++) {
+      scn_where w = scn_where_of(&L, scn_json_get(scn_json_get(root, "animation_controllers"), c[i]->identifier));
+      put_slot(p, &p->ctrls, "animation controller", c[i], c[i]->identifier, pack, L.rel, &w);
+    }
+    break;
+  }
+  case K_RCS: {
+    scn_render_controller **r = scn_render_controllers_read(&L, root, &n);
+    for (int i = 0; i < n; i++) {
+      scn_where w = scn_where_of(&L, scn_json_get(scn_json_get(root, "render_controllers"), r[i]->identifier));
+      put_slot(p, &p->rcs, "render controller", r[i], r[i]->identifier, pack, L.rel, &w);
+    }
+    break;
+  }
+  default: break;
+  }
+  scn_json_destroy(j);
+}
+
+static void read_manifest(scn_pack *p, int pack) {
+  char real[PATH_MAX];
+  if (find_in_pack(p->roots[pack], "manifest.json", "", real) != FOUND) {
+    mr_diag_push(p->diags, MR_NOTE, SCN_W_NO_MANIFEST, &(mr_loc){.file = p->names[pack]},
+                 "pack has no manifest.json: its engine version is unknown");
+    return;
+  }
+  char display[SCN_MAX_PATH];
+  snprintf(display, sizeof display, "%s/manifest.json", p->names[pack]);
+  scn_json *j = scn_json_load(real, display, p->diags);
+  if (!j) return;
+  const cJSON *v = scn_json_get(scn_json_get(scn_json_root(j), "header"), "min_engine_version");
+  int ver[3];
+  if (v && scn_version_parse(v, ver)) {
+    /* the top pack's version selects (§1.5); a pack without one does not lower it */
+    memcpy(p->engine, ver, sizeof ver);
+    p->has_engine = true;
+  }
+  scn_json_destroy(j);
+}
+
+/* ---- resolution callbacks ------------------------------------------------------------------ */
+
+static const geo_model *cb_geometry(void *u, const char *id) { return geo_set_find(((scn_pack *)u)->geos, id); }
+static const scn_animation *cb_animation(void *u, const char *id) {
+  void **v = scn_map_find(&((scn_pack *)u)->anims, id);
+  return v ? ((slot *)*v)->obj : NULL;
+}
+static const scn_controller *cb_controller(void *u, const char *id) {
+  void **v = scn_map_find(&((scn_pack *)u)->ctrls, id);
+  return v ? ((slot *)*v)->obj : NULL;
+}
+static const scn_render_controller *cb_rc(void *u, const char *id) {
+  void **v = scn_map_find(&((scn_pack *)u)->rcs, id);
+  return v ? ((slot *)*v)->obj : NULL;
+}
+
+static const char *const tex_ext[] = {".tga", ".png", ".jpg", ".jpeg"}; /* §1.4, in this order */
+
+static const scn_texture *cb_texture(void *u, const char *ref, int pack, const scn_where *w) {
+  scn_pack *p = u;
+  (void)pack;
+  void **v = scn_map_find(&p->texs, ref);
+  if (v) return &((tex_rec *)*v)->t;
+  tex_rec *t = MR_ARENA_NEW(&p->arena, tex_rec, 1);
+  if (!t) return NULL;
+  t->t.ref = mr_arena_strdup(&p->arena, ref);
+  t->pack = -1;
+  t->t.image = p->placeholder;
+  t->t.placeholder = true;
+  if (!safe_ref(ref)) {
+    scn_diag_where(p->diags, MR_ERROR, SCN_E_PATH_ESCAPE, w,
+                   "texture path \"%s\" leaves the pack (absolute, \"..\" or \"\\\"): refused, a placeholder is used", ref);
+    scn_map_put(&p->texs, ref, t);
+    return &t->t;
+  }
+  for (int k = p->n_roots - 1; k >= 0 && t->pack < 0; k--) /* later packs override */
+    for (int e = 0; e < 4; e++) {
+      char real[PATH_MAX];
+      lookup l = find_in_pack(p->roots[k], ref, tex_ext[e], real);
+      if (l == ESCAPES) {
+        scn_diag_where(p->diags, MR_ERROR, SCN_E_PATH_ESCAPE, w,
+                       "texture \"%s%s\" resolves outside the pack root %s: refused", ref, tex_ext[e], p->names[k]);
+        continue;
+      }
+      if (l == FOUND) {
+        t->t.path = mr_arena_strdup(&p->arena, real);
+        t->t.placeholder = false;
+        t->t.image.width = t->t.image.height = 0;
+        t->t.image.rgba = NULL;
+        t->pack = k;
+        break;
+      }
+    }
+  if (t->pack < 0 && safe_ref(ref))
+    scn_diag_where(p->diags, MR_WARNING, SCN_W_MISSING_TEXTURE, w,
+                   "texture \"%s\" not found (tried .tga, .png, .jpg, .jpeg): a magenta/black placeholder is used", ref);
+  scn_map_put(&p->texs, ref, t);
+  return &t->t;
+}
+
+/* §1.5: the greatest min_engine_version ≤ the engine version; ties: the last loaded. Only the
+ * topmost pack defining the identifier is considered (later packs override). */
+static scn_entity_draft *select_entity(scn_pack *p, ent_cand *list) {
+  int top = -1;
+  for (ent_cand *c = list; c; c = c->next)
+    if (c->pack > top) top = c->pack;
+  scn_entity_draft *best = NULL, *lowest = NULL;
+  for (ent_cand *c = list; c; c = c->next) {
+    if (c->pack != top) continue;
+    const int *v = scn_entity_draft_version(c->d);
+    if (!lowest || scn_version_cmp(v, scn_entity_draft_version(lowest)) < 0) lowest = c->d;
+    if (p->has_engine && scn_version_cmp(v, p->engine) > 0) continue;
+    if (best) {
+      int cmp = scn_version_cmp(v, scn_entity_draft_version(best));
+      if (cmp < 0) continue;
+      if (cmp == 0)
+        scn_diag_where(p->diags, MR_WARNING, SCN_W_DUPLICATE_ID, scn_entity_draft_where(c->d),
+                       "client entity \"%s\" is defined twice for min_engine_version %d.%d.%d: the later file is used",
+                       scn_entity_draft_identifier(c->d), v[0], v[1], v[2]);
+    }
+    best = c->d;
+  }
+  if (!best && lowest) {
+    const int *v = scn_entity_draft_version(lowest);
+    scn_diag_where(p->diags, MR_WARNING, SCN_W_BAD_VERSION, scn_entity_draft_where(lowest),
+                   "every definition of \"%s\" needs a newer engine than %d.%d.%d: the oldest (%d.%d.%d) is used",
+                   scn_entity_draft_identifier(lowest), p->engine[0], p->engine[1], p->engine[2], v[0], v[1], v[2]);
+    best = lowest;
+  }
+  return best;
+}
+
+static int ent_cmp(const void *a, const void *b) {
+  return strcmp((*(const scn_entity *const *)a)->identifier, (*(const scn_entity *const *)b)->identifier);
+}
+
+/* ---- public -------------------------------------------------------------------------------- */
+
+scn_pack *scn_pack_open(const char *const *dirs, int n_dirs, mr_diags *diags) {
+  scn_pack *p = calloc(1, sizeof *p);
+  if (!p) return NULL;
+  mr_arena_init(&p->arena, 1u << 20);
+  p->syms = mol_symtab_create();
+  p->diags = diags;
+  p->roots = calloc((size_t)(n_dirs > 0 ? n_dirs : 1), sizeof *p->roots);
+  p->names = calloc((size_t)(n_dirs > 0 ? n_dirs : 1), sizeof *p->names);
+  p->geos = geo_set_create(&p->arena, diags);
+  scn_map_init(&p->anims), scn_map_init(&p->ctrls), scn_map_init(&p->rcs), scn_map_init(&p->cands);
+  scn_map_init(&p->ents), scn_map_init(&p->texs);
+  scn_placeholder_image(&p->placeholder, p->placeholder_px);
+  if (!p->syms || !p->roots || !p->names || !p->geos) {
+    mr_error(diags, SCN_E_PACK_OPEN, NULL, "out of memory opening the pack stack");
+    scn_pack_close(p);
+    return NULL;
+  }
+  for (int i = 0; i < n_dirs; i++) {
+    char real[PATH_MAX];
+    struct stat st;
+    if (!realpath(dirs[i], real) || stat(real, &st) != 0 || !S_ISDIR(st.st_mode)) {
+      mr_error(diags, SCN_E_PACK_OPEN, &(mr_loc){.file = dirs[i]}, "cannot open the pack folder: %s",
+               errno ? strerror(errno) : "not a folder");
+      continue;
+    }
+    p->roots[p->n_roots] = strdup(real);
+    p->names[p->n_roots] = strdup(dirs[i]);
+    p->n_roots++;
+  }
+  if (p->n_roots == 0) {
+    scn_pack_close(p);
+    return NULL;
+  }
+  for (int k = 0; k < p->n_roots; k++) {
+    read_manifest(p, k);
+    for (int kd = 0; kd < K_KINDS; kd++) {
+      file_list fl = {0};
+      walk(p, p->roots[k], kind_dir[kd], 0, &fl);
+      qsort(fl.rel, (size_t)fl.n, sizeof *fl.rel, str_cmp); /* deterministic: sorted relative paths */
+      for (int f = 0; f < fl.n; f++) {
+        load_file(p, k, (kind)kd, fl.rel[f]);
+        free(fl.rel[f]);
+      }
+      free(fl.rel);
+    }
+  }
+  geo_set_finish(p->geos);
+  scn_resolver r = {p, &p->arena, diags, cb_geometry, cb_animation, cb_controller, cb_rc, cb_texture};
+  scn_map_sort(&p->cands);
+  for (int i = 0; i < p->cands.count; i++) {
+    scn_entity_draft *d = select_entity(p, p->cands.vals[i]);
+    if (!d) continue;
+    scn_entity *e = scn_entity_resolve(d, &r);
+    if (e) scn_map_put(&p->ents, e->identifier, e);
+  }
+  p->n_ents = p->ents.count;
+  p->ent_sorted = calloc((size_t)p->n_ents + 1, sizeof *p->ent_sorted);
+  for (int i = 0; i < p->n_ents && p->ent_sorted; i++) p->ent_sorted[i] = p->ents.vals[i];
+  if (p->ent_sorted) qsort(p->ent_sorted, (size_t)p->n_ents, sizeof *p->ent_sorted, ent_cmp);
+  scn_map_sort(&p->anims), scn_map_sort(&p->ctrls), scn_map_sort(&p->rcs);
+  p->diags = NULL;
+  return p;
+}
+
+void scn_pack_close(scn_pack *p) {
+  if (!p) return;
+  for (int i = 0; i < p->n_roots; i++) free(p->roots[i]), free(p->names[i]);
+  free(p->roots);
+  free(p->names);
+  geo_set_destroy(p->geos);
+  scn_map_fini(&p->anims), scn_map_fini(&p->ctrls), scn_map_fini(&p->rcs), scn_map_fini(&p->cands);
+  scn_map_fini(&p->ents), scn_map_fini(&p->texs);
+  free(p->ent_sorted);
+  if (p->syms) mol_symtab_destroy(p->syms);
+  mr_arena_fini(&p->arena);
+  free(p);
+}
+
+mol_symtab *scn_pack_symtab(const scn_pack *p) { return p ? p->syms : NULL; }
+
+void scn_pack_engine_version(const scn_pack *p, int out[3]) {
+  out[0] = out[1] = out[2] = 0;
+  if (p && p->has_engine) memcpy(out, p->engine, sizeof p->engine);
+}
+
+const scn_entity *scn_pack_entity(const scn_pack *p, const char *identifier) {
+  void **v = p ? scn_map_find(&p->ents, identifier) : NULL;
+  return v ? *v : NULL;
+}
+const geo_model *scn_pack_geometry(const scn_pack *p, const char *identifier) {
+  return p ? geo_set_find(p->geos, identifier) : NULL;
+}
+const scn_animation *scn_pack_animation(const scn_pack *p, const char *identifier) {
+  return p ? cb_animation((void *)p, identifier) : NULL;
+}
+const scn_controller *scn_pack_controller(const scn_pack *p, const char *identifier) {
+  return p ? cb_controller((void *)p, identifier) : NULL;
+}
+const scn_render_controller *scn_pack_render_controller(const scn_pack *p, const char *identifier) {
+  return p ? cb_rc((void *)p, identifier) : NULL;
+}
+
+int scn_pack_entity_count(const scn_pack *p) { return p ? p->n_ents : 0; }
+const scn_entity *scn_pack_entity_at(const scn_pack *p, int i) {
+  return p && i >= 0 && i < p->n_ents ? p->ent_sorted[i] : NULL;
+}
+int scn_pack_geometry_count(const scn_pack *p) { return p ? geo_set_count(p->geos) : 0; }
+const geo_model *scn_pack_geometry_at(const scn_pack *p, int i) { return p ? geo_set_at(p->geos, i) : NULL; }
+int scn_pack_animation_count(const scn_pack *p) { return p ? p->anims.count : 0; }
+int scn_pack_controller_count(const scn_pack *p) { return p ? p->ctrls.count : 0; }
+int scn_pack_render_controller_count(const scn_pack *p) { return p ? p->rcs.count : 0; }
+
+/* ---- texture pixels and texture sets -------------------------------------------------------- */
+
+static scn_image *load_layer(scn_pack *p, int pack, const char *dir, const char *name, bool srgb, const char *display,
+                             mr_diags *diags) {
+  char rel[SCN_MAX_PATH], real[PATH_MAX];
+  snprintf(rel, sizeof rel, "%s%s%s", dir, dir[0] ? "/" : "", name);
+  if (!safe_ref(rel)) {
+    mr_error(diags, SCN_E_PATH_ESCAPE, &(mr_loc){.file = display}, "texture set layer \"%s\" leaves the pack: refused", name);
+    return NULL;
+  }
+  for (int e = 0; e < 4; e++) {
+    lookup l = find_in_pack(p->roots[pack], rel, tex_ext[e], real);
+    if (l == ESCAPES) {
+      mr_error(diags, SCN_E_PATH_ESCAPE, &(mr_loc){.file = display}, "texture set layer \"%s\" resolves outside the pack", name);
+      return NULL;
+    }
+    if (l != FOUND) continue;
+    size_t len = 0;
+    unsigned char *data = scn_read_file(real, 256u << 20, &len);
+    scn_image *img = MR_ARENA_NEW(&p->arena, scn_image, 1);
+    int w, h;
+    scn_decode_status st = data && img ? scn_image_decode(data, len, srgb, &p->arena, img, &w, &h) : SCN_DECODE_BAD;
+    free(data);
+    if (st != SCN_DECODE_OK) {
+      mr_warning(diags, SCN_W_TEXTURE_SET, &(mr_loc){.file = display}, "texture set layer \"%s\" cannot be decoded: ignored",
+                 name);
+      return NULL;
+    }
+    return img;
+  }
+  mr_warning(diags, SCN_W_TEXTURE_SET, &(mr_loc){.file = display}, "texture set layer \"%s\" not found: ignored", name);
+  return NULL;
+}
+
+static void load_texture_set(scn_pack *p, tex_rec *t, mr_diags *diags) {
+  char real[PATH_MAX];
+  if (find_in_pack(p->roots[t->pack], t->t.ref, ".texture_set.json", real) != FOUND) return;
+  char display[SCN_MAX_PATH];
+  snprintf(display, sizeof display, "%s/%s.texture_set.json", p->names[t->pack], t->t.ref);
+  scn_json *j = scn_json_load(real, display, diags);
+  if (!j) return;
+  const cJSON *root = scn_json_root(j), *ts = scn_json_get(root, "minecraft:texture_set");
+  static const char *const known_file[] = {"format_version", "minecraft:texture_set", NULL};
+  static const char *const known_ts[] = {"color", "metalness_emissive_roughness",
+                                         "metalness_emissive_roughness_subsurface", "normal", "heightmap", NULL};
+  scn_json_check_keys(j, diags, root, known_file, "texture set file");
+  if (!cJSON_IsObject(ts)) {
+    scn_json_diag(j, diags, MR_WARNING, SCN_W_TEXTURE_SET, ts ? ts : root, "texture set without a \"minecraft:texture_set\" object");
+    scn_json_destroy(j);
+    return;
+  }
+  scn_json_check_keys(j, diags, ts, known_ts, "texture set");
+  scn_texture_set *set = MR_ARENA_NEW(&p->arena, scn_texture_set, 1);
+  if (!set) {
+    scn_json_destroy(j);
+    return;
+  }
+  char dir[SCN_MAX_PATH];
+  snprintf(dir, sizeof dir, "%s", t->t.ref);
+  char *slash = strrchr(dir, '/');
+  if (slash) *slash = 0;
+  else dir[0] = 0;
+  const cJSON *mer = scn_json_get(ts, "metalness_emissive_roughness_subsurface");
+  set->has_subsurface = mer != NULL;
+  if (!mer) mer = scn_json_get(ts, "metalness_emissive_roughness");
+  set->mer_uniform[0] = 0, set->mer_uniform[1] = 0, set->mer_uniform[2] = 1, set->mer_uniform[3] = 0;
+  if (cJSON_IsString(mer) && mer->valuestring[0] != '#')
+    set->mer = load_layer(p, t->pack, dir, mer->valuestring, false, display, diags);
+  else if (mer && !scn_texture_set_uniform(mer, set->mer_uniform))
+    scn_json_diag(j, diags, MR_WARNING, SCN_W_TEXTURE_SET, mer, "expected a texture name, \"#RRGGBB\" or [r, g, b]");
+  const cJSON *nrm = scn_json_get(ts, "normal"), *hm = scn_json_get(ts, "heightmap"), *col = scn_json_get(ts, "color");
+  if (cJSON_IsString(nrm)) set->normal = load_layer(p, t->pack, dir, nrm->valuestring, false, display, diags);
+  if (cJSON_IsString(hm)) set->heightmap = load_layer(p, t->pack, dir, hm->valuestring, false, display, diags);
+  if (cJSON_IsString(col) && col->valuestring[0] != '#') {
+    /* the colour layer usually is the base texture itself: load only when it names another file */
+    const char *base = strrchr(t->t.ref, '/');
+    base = base ? base + 1 : t->t.ref;
+    if (strcmp(base, col->valuestring) != 0)
+      set->color = load_layer(p, t->pack, dir, col->valuestring, true, display, diags);
+  }
+  t->t.pbr = set;
+  scn_json_destroy(j);
+}
+
+int scn_pack_load_textures(scn_pack *p, const scn_entity *e, mr_diags *diags) {
+  if (!p || !e) return 0;
+  int placeholders = 0;
+  for (int i = 0; i < e->n_textures; i++) {
+    tex_rec *t = (tex_rec *)(void *)e->textures[i].texture; /* the pack owns it; first member */
+    if (!t->loaded && t->t.path) {
+      t->loaded = true;
+      size_t len = 0;
+      unsigned char *data = scn_read_file(t->t.path, 256u << 20, &len);
+      int w = 0, h = 0;
+      scn_decode_status st = data ? scn_image_decode(data, len, true, &p->arena, &t->t.image, &w, &h) : SCN_DECODE_BAD;
+      free(data);
+      if (st == SCN_DECODE_TOO_BIG) {
+        mr_error(diags, SCN_E_TEXTURE_TOO_BIG, &(mr_loc){.file = t->t.path},
+                 "image is %dx%d, more than the limit of %dx%d (%u pixels): refused before decoding, a placeholder is used",
+                 w, h, SCN_MAX_TEXTURE_DIM, SCN_MAX_TEXTURE_DIM, SCN_MAX_TEXTURE_PIXELS);
+      } else if (st != SCN_DECODE_OK) {
+        mr_warning(diags, SCN_W_TEXTURE_DECODE, &(mr_loc){.file = t->t.path},
+                   "image cannot be decoded (%s): a magenta/black placeholder is used",
+                   st == SCN_DECODE_MEMORY ? "out of memory" : "truncated or not a PNG/TGA/JPEG");
+      }
+      if (st != SCN_DECODE_OK) {
+        t->t.image = p->placeholder;
+        t->t.placeholder = true;
+      } else {
+        load_texture_set(p, t, diags);
+      }
+    }
+    t->loaded = true;
+    if (t->t.placeholder) placeholders++;
+  }
+  return placeholders;
+}

@@ -1,0 +1,120 @@
+/* texture.c — image decoding for entity textures: size checked from the header before any
+ * pixel is decoded (stbi_info_from_memory), sRGB → linear at load, straight alpha kept; the
+ * magenta/black checker placeholder; *.texture_set.json (§9) layers and uniform values. */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <stb_image.h>
+
+#include "scene_internal.h"
+#include "texture_internal.h"
+
+#define SCN_MAX_TEXTURE_FILE (256u * 1024u * 1024u)
+
+void scn_placeholder_image(scn_image *img, float *pixels) {
+  img->width = SCN_PLACEHOLDER_SIZE;
+  img->height = SCN_PLACEHOLDER_SIZE;
+  img->rgba = pixels;
+  for (int y = 0; y < SCN_PLACEHOLDER_SIZE; y++)
+    for (int x = 0; x < SCN_PLACEHOLDER_SIZE; x++) {
+      float *p = pixels + ((size_t)y * SCN_PLACEHOLDER_SIZE + (size_t)x) * 4;
+      bool magenta = ((x / 2) + (y / 2)) % 2 == 0; /* 2×2-texel cells */
+      p[0] = magenta ? 1.0f : 0.0f;
+      p[1] = 0.0f;
+      p[2] = magenta ? 1.0f : 0.0f;
+      p[3] = 1.0f;
+    }
+}
+
+unsigned char *scn_read_file(const char *path, size_t limit, size_t *len) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  if (fseek(f, 0, SEEK_END) != 0) {
+    fclose(f);
+    return NULL;
+  }
+  long n = ftell(f);
+  if (n < 0 || (size_t)n > limit) {
+    fclose(f);
+    return NULL;
+  }
+  rewind(f);
+  unsigned char *buf = malloc((size_t)n + 1);
+  if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
+    free(buf);
+    buf = NULL;
+  }
+  fclose(f);
+  if (buf) buf[n] = 0;
+  *len = (size_t)n;
+  return buf;
+}
+
+static float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f); }
+
+scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool srgb, mr_arena *arena, scn_image *out,
+                                   int *w_out, int *h_out) {
+  int w = 0, h = 0, comp = 0;
+  *w_out = *h_out = 0;
+  if (len > INT32_MAX || !stbi_info_from_memory(data, (int)len, &w, &h, &comp)) return SCN_DECODE_BAD;
+  *w_out = w;
+  *h_out = h;
+  if (w <= 0 || h <= 0 || w > SCN_MAX_TEXTURE_DIM || h > SCN_MAX_TEXTURE_DIM ||
+      (uint64_t)w * (uint64_t)h > SCN_MAX_TEXTURE_PIXELS)
+    return SCN_DECODE_TOO_BIG; /* refused before a pixel is allocated */
+  int dw, dh, dc;
+  unsigned char *px = stbi_load_from_memory(data, (int)len, &dw, &dh, &dc, 4);
+  if (!px) return SCN_DECODE_BAD;
+  if (dw != w || dh != h) {
+    stbi_image_free(px);
+    return SCN_DECODE_BAD;
+  }
+  float lut[256];
+  for (int i = 0; i < 256; i++) lut[i] = srgb ? srgb_to_linear((float)i / 255.0f) : (float)i / 255.0f;
+  float *rgba = mr_arena_alloc(arena, (size_t)w * (size_t)h * 4 * sizeof(float), _Alignof(float));
+  if (!rgba) {
+    stbi_image_free(px);
+    return SCN_DECODE_MEMORY;
+  }
+  size_t n = (size_t)w * (size_t)h;
+  for (size_t i = 0; i < n; i++) {
+    rgba[i * 4 + 0] = lut[px[i * 4 + 0]];
+    rgba[i * 4 + 1] = lut[px[i * 4 + 1]];
+    rgba[i * 4 + 2] = lut[px[i * 4 + 2]];
+    rgba[i * 4 + 3] = (float)px[i * 4 + 3] / 255.0f; /* alpha is coverage: never sRGB */
+  }
+  stbi_image_free(px);
+  out->width = w;
+  out->height = h;
+  out->rgba = rgba;
+  return SCN_DECODE_OK;
+}
+
+/* "#RRGGBB" / "#RRGGBBAA", or [r,g,b(,a)] of 0–255 ints → 0..1 values. */
+bool scn_texture_set_uniform(const cJSON *v, float out[4]) {
+  out[3] = 1.0f;
+  if (cJSON_IsString(v) && v->valuestring[0] == '#') {
+    size_t n = strlen(v->valuestring + 1);
+    if (n != 6 && n != 8) return false;
+    for (size_t i = 0; i < n; i++)
+      if (!strchr("0123456789abcdefABCDEF", v->valuestring[1 + i])) return false;
+    unsigned long x = strtoul(v->valuestring + 1, NULL, 16);
+    if (n == 6) x = (x << 8) | 0xffu;
+    for (int i = 0; i < 4; i++) out[i] = (float)((x >> (8 * (3 - i))) & 0xffu) / 255.0f;
+    return true;
+  }
+  if (cJSON_IsArray(v)) {
+    int n = cJSON_GetArraySize(v);
+    if (n < 3 || n > 4) return false;
+    int i = 0;
+    for (const cJSON *c = v->child; c; c = c->next, i++) {
+      if (!cJSON_IsNumber(c)) return false;
+      out[i] = (float)c->valuedouble / 255.0f;
+    }
+    return true;
+  }
+  return false;
+}

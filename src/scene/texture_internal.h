@@ -1,0 +1,34 @@
+/* texture_internal.h — image decoding helpers shared by the pack (which confines and resolves
+ * paths) and texture.c (which decodes). Not part of the public contract. */
+#ifndef MR_TEXTURE_INTERNAL_H
+#define MR_TEXTURE_INTERNAL_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include <cJSON.h>
+
+#include "arena.h"
+#include "texture.h"
+
+#define SCN_PLACEHOLDER_SIZE 16
+
+typedef enum scn_decode_status {
+  SCN_DECODE_OK = 0,
+  SCN_DECODE_BAD,     /* not an image stb can read, or truncated */
+  SCN_DECODE_TOO_BIG, /* the header announces more than SCN_MAX_TEXTURE_DIM / _PIXELS */
+  SCN_DECODE_MEMORY
+} scn_decode_status;
+
+/* Fills img with the magenta/black checker; pixels holds SCN_PLACEHOLDER_SIZE² · 4 floats. */
+void scn_placeholder_image(scn_image *img, float *pixels);
+/* Reads a whole file (NULL if unreadable or larger than limit). malloc'd, NUL-terminated. */
+unsigned char *scn_read_file(const char *path, size_t limit, size_t *len);
+/* Decodes PNG/TGA/JPEG from memory into linear float RGBA in the arena (srgb: decode sRGB
+ * colour; false for data layers such as MER and normal maps). w/h: the header's size. */
+scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool srgb, mr_arena *arena, scn_image *out,
+                                   int *w, int *h);
+/* A texture-set uniform value: "#RRGGBB[AA]" or [r,g,b(,a)] in 0–255. */
+bool scn_texture_set_uniform(const cJSON *v, float out[4]);
+
+#endif
