@@ -119,7 +119,11 @@ static bool read_keyframe(scn_load *L, const cJSON *v, scn_keyframe *k) {
     if (post && !read_vec_value(L, post, k->post)) return false;
     if (!pre) memcpy(k->pre, k->post, sizeof k->pre);
     if (!post) memcpy(k->post, k->pre, sizeof k->post);
-    k->has_pre_post = pre && post;
+    /* distinct pre/post only when both are given and differ (anim's Catmull-Rom rule, §4.3) */
+    k->has_pre_post = false;
+    if (pre && post)
+      for (int i = 0; i < 3; i++)
+        if (k->pre[i].prog != k->post[i].prog || k->pre[i].value != k->post[i].value) k->has_pre_post = true;
     const char *mode = NULL;
     if (lm && scn_json_string(L->doc, L->diags, lm, &mode)) {
       if (scn_json_key_eq(mode, "catmullrom")) k->lerp = SCN_LERP_CATMULLROM;

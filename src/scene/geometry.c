@@ -724,9 +724,7 @@ static geo_model *build_model(geo_set *s, gd_geo *g) {
     memcpy(b->rotation, db->rotation, sizeof b->rotation);
     b->has_bind_pose = db->has_bind_pose;
     memcpy(b->bind_pose_rotation, db->bind_pose, sizeof b->bind_pose_rotation);
-    /* §3.3: a rotation equal to bind_pose_rotation is applied once, as the bind pose */
-    if (db->has_bind_pose && memcmp(db->rotation, db->bind_pose, sizeof db->rotation) == 0)
-      memset(b->rotation, 0, sizeof b->rotation);
+    /* raw as written: a rotation equal to bind_pose_rotation is applied once (§3.3) by anim */
     b->never_render = db->never_render;
     b->mirror = db->mirror;
     b->inflate = db->inflate;

@@ -1,4 +1,4 @@
-/* scenefile — the project's own job format (scenes/*.json, docs/scene-format.md): packs,
+/* scenefile — the project's own job format (scenes/<name>.json, docs/scene-format.md): packs,
  * entities with placement and overrides, camera, lights, render settings, outputs.
  * Every field has a default, so a minimal file names only an entity. */
 #ifndef MR_SCENEFILE_H

@@ -226,7 +226,7 @@ static void test_bind_pose(void) {
   if (!m) return;
   const geo_bone *b = &m->bones[0];
   CHECK(b->has_bind_pose);
-  CHECK(b->rotation[0] == 0); /* equal rotation applied once, as the bind pose (§3.3) */
+  CHECK(b->rotation[0] == 90); /* kept raw; anim applies an equal rotation once (§3.3) */
   float pos[4][3], uv[4][2], n[3];
   geo_cube_face_b(m, b, &m->cubes[0], GEO_UP, pos, uv, n);
   /* +rx pitches the top toward the front (−Z): up face centre (0,16,0) → (0,12,−4) */
