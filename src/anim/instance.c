@@ -10,6 +10,7 @@
 #include "anim_internal.h"
 
 bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov);
+void anim_engine_vars_init(anim_instance *I);
 const char *anim_query_name(const anim_instance *I, int id);
 
 /* ---- warnings ------------------------------------------------------------------------- */
@@ -409,6 +410,7 @@ anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms,
   I->mctx.queries = I->qtab;
   I->mctx.n_queries = I->n_q;
   I->mctx.user = I;
+  anim_engine_vars_init(I);
   if (!sim_alloc(I, &I->sim)) goto oom;
   I->vars_scratch = calloc((size_t)I->vars.count + 1, sizeof *I->vars_scratch);
   int mb = I->max_bones > 0 ? I->max_bones : 1;

@@ -51,6 +51,44 @@ static const struct {
     {"ticks_since_last_kinetic_weapon_hit", -1.0f}, {"structural_integrity", 1.0f}, {"is_breathing", 1.0f},
 };
 
+/* Variables the game itself sets (§8 "engine-provided variables", vanilla-stats.md: read but
+ * never assigned by any pack script): they start as 0 instead of unset, so reading them is not
+ * a warning. `historical_frame_*` (ender dragon) by prefix. Names without "variable.". */
+static const char *const engine_vars[] = {
+"stand_anim", "attack_time", "swim_amount", "gliding_speed_value", "first_person_item_rotation_factor", "is_brandishing_spear", 
+"leftarmswim_amount", "left_arm_swim_amount", "rightarmswim_amount", "right_arm_swim_amount", "shake_tail", "has_target", 
+"shulker.facingdirection", "attack_state", "use_item_startup_progress", "use_item_interval_progress", "is_first_person", "open_mouth", 
+"is_enchanted", "squid.tentacle_angle", "map_face_icon", "is_holding_left", "attack_animation_tick", "shulker.peekamount", 
+"liedownamount", "short_arm_offset_right", "short_arm_offset_left", "is_vertical_splitscreen", "jump_rotation", "is_paperdoll", 
+"is_holding_spyglass", "is_using_vr", "damage_nearby_mobs", "animationamountprev", "animationamount", "agent.swinganimationduration", 
+"liedownamounttail", "offer_flower_tick", "raise_arms", "crossbow_charge", "is_horizontal_splitscreen", "agent.anim_state", 
+"decortextureindex", "animation_frames_face", "animation_frames_32x32", "animation_frames_128x128", "isflashing", "is_tooting_goat_horn", 
+"is_using_brush", "has_trim", "trim_path", "agent.ishovering", "lieonplayer", "should_bow_head", 
+"rail_offset.x", "rail_offset.y", "rail_offset.z", "rail_rotation.z", "bob_animation", "player_arm_height", 
+"use_baby_geo", "glow_alpha", "goat_has_right_horn", "goat_has_left_horn", "use_blinking_animation", "tropicalfish.base", 
+"agent.easein", "agent.movespeedscalar", "agent.swinganimationtick", "is_sneaking", "tp_melee_spear_attack_arm_rotation_x", "tp_melee_spear_attack_item_rotation_x", 
+"fp_melee_spear_use_item_position_x", "fp_melee_spear_use_item_position_y", "fp_melee_spear_use_item_position_z", "fp_melee_spear_use_item_rotation_y", "fp_melee_spear_use_item_rotation_z", "fp_melee_spear_attack_item_position_x", 
+"fp_melee_spear_attack_item_position_y", "fp_melee_spear_attack_item_position_z", "fp_melee_spear_attack_item_rotation_y", "fp_melee_spear_attack_item_rotation_z", "fp_melee_spear_use_attachable_rotation_z", "fp_melee_spear_attack_attachable_rotation_z", 
+"tp_melee_spear_attack_attachable_position_z", "squid.swim_rotation", "isholdingitem", "ischarging", "is_patterned", "tropicalfish.pattern", 
+"is_dyed", "cracks_index", "player_x_rotation", 
+};
+
+/* Sets the engine-provided variables of the store to 0. */
+void anim_engine_vars_init(anim_instance *I);
+void anim_engine_vars_init(anim_instance *I) {
+  int n = mol_symtab_variable_count(I->syms);
+  if (n > I->vars.count) n = I->vars.count;
+  for (int id = 0; id < n; id++) {
+    const char *full = mol_symtab_variable_name(I->syms, id);
+    if (!full || strncmp(full, "variable.", 9) != 0) continue;
+    const char *nm = full + 9;
+    bool eng = strncmp(nm, "historical_frame_", 17) == 0;
+    for (size_t k = 0; !eng && k < sizeof engine_vars / sizeof engine_vars[0]; k++) eng = strcmp(nm, engine_vars[k]) == 0;
+    /* gliding_speed_value divides walk swings (zombie, skeleton …): 1 when not gliding [infer] */
+    if (eng) I->vars.slots[id] = mol_num(strcmp(nm, "gliding_speed_value") == 0 ? 1.0f : 0.0f);
+  }
+}
+
 static anim_instance *inst_of(void *user) { return (anim_instance *)user; }
 
 static mol_value q_value(void *user, const mol_call *c) {

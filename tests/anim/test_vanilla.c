@@ -1,0 +1,102 @@
+/* test_vanilla — every client entity of ../shared/vanilla/resource_pack animates 10 s at
+ * 20 fps with the default queries, then again moving (modified_move_speed = 1, so
+ * modified_distance_moved grows as speed·T): no error, no non-finite matrix; prints the
+ * warning count per entity. Skips (77) when the vanilla pack is absent. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "anim.h"
+#include "check.h"
+
+static bool frame_finite(const anim_frame *fr) {
+  for (int i = 0; i < 16; i++)
+    if (!isfinite(fr->entity_to_world[i])) return false;
+  for (int l = 0; l < fr->n_layers; l++) {
+    const anim_layer *L = &fr->layers[l];
+    if (!L->geometry) return false;
+    for (int b = 0; b < L->geometry->n_bones; b++) {
+      const anim_bone *B = &L->bones[b];
+      for (int i = 0; i < 16; i++)
+        if (!isfinite(B->world[i])) return false;
+      for (int c = 0; c < 3; c++)
+        if (!isfinite(B->local_rotation[c]) || !isfinite(B->local_position[c]) || !isfinite(B->local_scale[c]))
+          return false;
+    }
+    for (int c = 0; c < 4; c++)
+      if (!isfinite(L->color[c]) || !isfinite(L->overlay[c])) return false;
+  }
+  return true;
+}
+
+int main(void) {
+  const char *dir = MR_SHARED_DIR "/vanilla/resource_pack";
+  struct stat st;
+  if (stat(dir, &st) != 0) CHECK_SKIP("no vanilla pack at %s", dir);
+  mr_diags load;
+  mr_diags_init(&load);
+  scn_pack *P = scn_pack_open(&dir, 1, &load);
+  CHECK(P != NULL);
+  if (!P) return check_summary("anim.vanilla");
+  printf("pack: %d entities, load: %d warnings, %d errors\n", scn_pack_entity_count(P), load.n_warnings,
+         load.n_errors);
+  mr_arena arena;
+  mr_arena_init(&arena, 0);
+  int n = scn_pack_entity_count(P), bad_frames = 0, errors = 0, empty = 0;
+  long total_warnings = 0;
+  scn_override moving[1] = {{"query.modified_move_speed", 1.0f, NULL}};
+  for (int i = 0; i < n; i++) {
+    const scn_entity *e = scn_pack_entity_at(P, i);
+    unsigned w[2] = {0, 0};
+    int layers = 0;
+    for (int pass = 0; pass < 2; pass++) {
+      mr_diags d;
+      mr_diags_init(&d);
+      scn_scene_entity pl;
+      memset(&pl, 0, sizeof pl);
+      pl.identifier = e->identifier;
+      pl.name = e->identifier;
+      if (pass == 1) pl.queries = moving, pl.n_queries = 1;
+      anim_options o = {&pl, 20.0f};
+      anim_instance *inst = anim_instance_create(P, e, &o, &d);
+      if (inst) {
+        for (int f = 0; f < 200; f++) {
+          anim_frame fr;
+          mr_arena_reset(&arena);
+          if (!anim_instance_frame(inst, f, &arena, &fr, &d)) {
+            bad_frames++;
+            break;
+          }
+          if (!frame_finite(&fr)) {
+            if (bad_frames < 10) fprintf(stderr, "%s: non-finite frame %d (pass %d)\n", e->identifier, f, pass);
+            bad_frames++;
+          }
+          if (f == 0 && pass == 0) layers = fr.n_layers;
+        }
+        w[pass] = anim_instance_diag_warnings(inst);
+        anim_instance_destroy(inst);
+      }
+      const char *verbose = getenv("ANIM_VERBOSE"); /* ANIM_VERBOSE=minecraft:pig (or 'all') lists its warnings */
+      for (int k = 0; k < d.count; k++)
+        if (verbose && (strcmp(verbose, "all") == 0 || strcmp(verbose, e->identifier) == 0))
+          fprintf(stderr, "%s: pass %d: %s\n", e->identifier, pass, d.items[k].message);
+      for (int k = 0; k < d.count; k++)
+        if (d.items[k].level == MR_ERROR) fprintf(stderr, "%s: error: %s\n", e->identifier, d.items[k].message);
+      errors += d.n_errors;
+      total_warnings += d.n_warnings;
+      mr_diags_fini(&d);
+    }
+    if (layers == 0) empty++;
+    printf("%-44s layers %d  warnings idle %3u  moving %3u\n", e->identifier, layers, w[0], w[1]);
+  }
+  printf("%d entities, %d without a layer at frame 0, %ld warnings in all\n", n, empty, total_warnings);
+  CHECK(n > 100);
+  CHECK_INT(errors, 0);
+  CHECK_INT(bad_frames, 0);
+  mr_arena_fini(&arena);
+  scn_pack_close(P);
+  mr_diags_fini(&load);
+  return check_summary("anim.vanilla");
+}
