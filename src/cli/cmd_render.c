@@ -1,0 +1,768 @@
+/* cmd_render.c — `mobrender render SCENE.json [overrides]`, and the render job that
+ * `turntable` and `export` share: scene + overrides → packs → one anim instance per entity →
+ * per frame: pose, mesh/BVH, camera, render, write (atomic) — with progress and sharding. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <getopt.h>
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "anim.h"
+#include "cli.h"
+#include "molang.h"
+#include "pack.h"
+#include "raytrace.h"
+
+#define RJ_MAX_SETS 128
+#define RJ_MAX_ANIMS 32
+#define RJ_E_CLI 7101 /* command-line level input errors of render/turntable/export */
+
+/* What the three commands can ask for; zero / NULL / -1 = "the scene's value". */
+typedef struct rjob {
+  const char *cmd;
+  const char *scene_path;
+  const char *packs[CLI_MAX_PACKS];
+  int n_packs;
+  const char *entity;
+  const char *anims[RJ_MAX_ANIMS];
+  int n_anims;
+  scn_override sets[RJ_MAX_SETS];
+  int n_sets;
+  int width, height, spp, threads, max_depth;
+  long long seed;            /* -1 = scene's */
+  const char *frames;        /* frame list spec */
+  const char *pattern;
+  const char *look;          /* path, game, albedo, normal, depth, id, alpha */
+  const char *env_map;
+  int shard_k, shard_n;
+  bool turntable;
+  int turntable_frames;      /* 0 = scene's (or 24) */
+  float exposure;
+  bool has_exposure;
+  int ground;                /* -1 scene, 0 off, 1 on */
+  int catcher;               /* -1 scene, 0 visible ground, 1 shadow catcher */
+  bool export_obj;
+  int export_frame;
+} rjob;
+
+/* The entry shared by render, turntable and export (declared again in cmd_turntable.c and
+ * cmd_export.c: src/cli has no header of mine to put it in). */
+int rjob_main(cli_ctx *ctx, int argc, char **argv, const char *cmd, void (*usage)(FILE *));
+
+static void rjob_defaults(rjob *j, const char *cmd) {
+  memset(j, 0, sizeof *j);
+  j->cmd = cmd;
+  j->spp = -1;
+  j->max_depth = -1;
+  j->seed = -1;
+  j->ground = -1;
+  j->catcher = -1;
+}
+
+enum {
+  O_PACK = 1000, O_ENTITY, O_ANIM, O_SET, O_FRAMES, O_SIZE, O_SPP, O_OUT, O_LOOK, O_SEED, O_THREADS, O_SHARD,
+  O_ENV, O_EXPOSURE, O_NO_GROUND, O_GROUND, O_DEPTH, O_HELP, O_FRAME
+};
+
+static const struct option rjob_long_options[] = {
+    {"pack", required_argument, NULL, O_PACK},     {"entity", required_argument, NULL, O_ENTITY},
+    {"animation", required_argument, NULL, O_ANIM}, {"set", required_argument, NULL, O_SET},
+    {"frames", required_argument, NULL, O_FRAMES}, {"size", required_argument, NULL, O_SIZE},
+    {"spp", required_argument, NULL, O_SPP},       {"output", required_argument, NULL, 'o'},
+    {"look", required_argument, NULL, O_LOOK},     {"seed", required_argument, NULL, O_SEED},
+    {"threads", required_argument, NULL, O_THREADS}, {"shard", required_argument, NULL, O_SHARD},
+    {"env", required_argument, NULL, O_ENV},       {"exposure", required_argument, NULL, O_EXPOSURE},
+    {"no-ground", no_argument, NULL, O_NO_GROUND}, {"ground", required_argument, NULL, O_GROUND},
+    {"max-depth", required_argument, NULL, O_DEPTH}, {"frame", required_argument, NULL, O_FRAME},
+    {"help", no_argument, NULL, O_HELP},           {NULL, 0, NULL, 0}};
+
+static const char rjob_options_help[] =
+    "  --pack DIR          resource pack (repeatable; later packs override earlier ones)\n"
+    "  --entity ID         entity identifier (with --pack), or the scene entity's name\n"
+    "  --animation NAME    play this animation instead of the entity's own list (repeatable)\n"
+    "  --set NAME=VALUE    query.x / variable.x input (repeatable), e.g. --set query.is_baby=1\n"
+    "  --frames SPEC       frames: N, A-B, A-BxSTEP, or a comma list (10,20,30)\n"
+    "  --size WxH          image size in pixels (e.g. 1920x1080)\n"
+    "  --spp N             samples per pixel (path look)\n"
+    "  -o, --output PAT    output pattern; a run of # is the zero-padded frame (out/pig.####.png);\n"
+    "                      .exr = linear half RGBA + AOV layers, .png = 8-bit sRGB, straight alpha\n"
+    "  --look LOOK         path (default), game (noise-free), or an AOV: albedo normal depth id alpha\n"
+    "  --seed S            sampling seed\n"
+    "  --threads N         render threads (default: all cores); output is identical for any N\n"
+    "  --shard K/N         render only the frames whose position in the list is K mod N (farms)\n"
+    "  --env FILE          environment map (EXR/HDR), importance-sampled, replaces the lights\n"
+    "  --exposure STOPS    exposure adjustment\n"
+    "  --ground MODE       catcher (shadow-only, transparent; default), visible, or off\n"
+    "  --no-ground         same as --ground off\n"
+    "  --max-depth N       path length limit\n";
+
+/* "query.x=1.5" / "v.x='text'" → override (canonical name). */
+static bool parse_set(const char *arg, scn_override *o) {
+  const char *eq = strchr(arg, '=');
+  if (!eq || eq == arg) return false;
+  char canon[256];
+  if (mol_canonical_name(arg, (size_t)(eq - arg), canon, sizeof canon) < 0) return false;
+  if (strncmp(canon, "query.", 6) != 0 && strncmp(canon, "variable.", 9) != 0) return false;
+  o->name = strdup(canon);
+  const char *v = eq + 1;
+  size_t n = strlen(v);
+  if (n >= 2 && v[0] == '\'' && v[n - 1] == '\'') {
+    o->str = strndup(v + 1, n - 2);
+    o->value = 0.0f;
+    return o->name && o->str;
+  }
+  char *end;
+  o->value = strtof(v, &end);
+  o->str = NULL;
+  return o->name && end != v && *end == '\0';
+}
+
+static bool parse_int_arg(const char *s, long lo, long hi, int *out) {
+  char *end;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (end == s || *end || errno || v < lo || v > hi) return false;
+  *out = (int)v;
+  return true;
+}
+
+/* Returns 0 when handled, 1 when not a common option, or an exit code + 100 on error. */
+static int rjob_parse_common(rjob *j, cli_ctx *ctx, int c, const char *arg) {
+  const char *cmd = j->cmd;
+  switch (c) {
+  case O_PACK:
+    if (j->n_packs >= CLI_MAX_PACKS) return 100 + cli_usage_error(ctx, cmd, "too many --pack (limit is %d)", CLI_MAX_PACKS);
+    j->packs[j->n_packs++] = arg;
+    return 0;
+  case O_ENTITY: j->entity = arg; return 0;
+  case O_ANIM:
+    if (j->n_anims >= RJ_MAX_ANIMS) return 100 + cli_usage_error(ctx, cmd, "too many --animation (limit is %d)", RJ_MAX_ANIMS);
+    j->anims[j->n_anims++] = arg;
+    return 0;
+  case O_SET:
+    if (j->n_sets >= RJ_MAX_SETS) return 100 + cli_usage_error(ctx, cmd, "too many --set (limit is %d)", RJ_MAX_SETS);
+    if (!parse_set(arg, &j->sets[j->n_sets])) return 100 + cli_usage_error(ctx, cmd, "--set expects query.NAME=NUMBER, got '%s'", arg);
+    j->n_sets++;
+    return 0;
+  case O_FRAMES: j->frames = arg; return 0;
+  case O_SIZE: {
+    char *x = strchr(arg, 'x');
+    if (!x) x = strchr(arg, 'X');
+    char wbuf[32];
+    if (!x || (size_t)(x - arg) >= sizeof wbuf) return 100 + cli_usage_error(ctx, cmd, "--size expects WxH, got '%s'", arg);
+    memcpy(wbuf, arg, (size_t)(x - arg));
+    wbuf[x - arg] = 0;
+    /* range checks are the renderer's (exit 3 with a precise message), only the syntax here */
+    if (!parse_int_arg(wbuf, INT_MIN, INT_MAX, &j->width) || !parse_int_arg(x + 1, INT_MIN, INT_MAX, &j->height))
+      return 100 + cli_usage_error(ctx, cmd, "--size expects WxH, got '%s'", arg);
+    if (j->width == 0) j->width = -1; /* 0 must not mean "the scene's" */
+    if (j->height == 0) j->height = -1;
+    return 0;
+  }
+  case O_SPP:
+    if (!parse_int_arg(arg, INT_MIN, INT_MAX, &j->spp)) return 100 + cli_usage_error(ctx, cmd, "--spp expects a number, got '%s'", arg);
+    return 0;
+  case 'o': j->pattern = arg; return 0;
+  case O_LOOK: j->look = arg; return 0;
+  case O_SEED: {
+    int s;
+    if (!parse_int_arg(arg, 0, INT_MAX, &s)) return 100 + cli_usage_error(ctx, cmd, "--seed expects a number >= 0");
+    j->seed = s;
+    return 0;
+  }
+  case O_THREADS:
+    if (!parse_int_arg(arg, 0, 1024, &j->threads)) return 100 + cli_usage_error(ctx, cmd, "--threads expects 0..1024");
+    return 0;
+  case O_SHARD: {
+    int k, n;
+    char extra;
+    if (sscanf(arg, "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 0 || k >= n)
+      return 100 + cli_usage_error(ctx, cmd, "--shard expects K/N with 0 <= K < N, got '%s'", arg);
+    j->shard_k = k, j->shard_n = n;
+    return 0;
+  }
+  case O_ENV: j->env_map = arg; return 0;
+  case O_EXPOSURE: {
+    char *end;
+    j->exposure = strtof(arg, &end);
+    if (end == arg || *end || !isfinite(j->exposure)) return 100 + cli_usage_error(ctx, cmd, "--exposure expects a number");
+    j->has_exposure = true;
+    return 0;
+  }
+  case O_NO_GROUND: j->ground = 0; return 0;
+  case O_GROUND:
+    if (strcmp(arg, "off") == 0) j->ground = 0;
+    else if (strcmp(arg, "visible") == 0) j->ground = 1, j->catcher = 0;
+    else if (strcmp(arg, "catcher") == 0) j->ground = 1, j->catcher = 1;
+    else return 100 + cli_usage_error(ctx, cmd, "--ground expects catcher, visible or off");
+    return 0;
+  case O_DEPTH:
+    if (!parse_int_arg(arg, INT_MIN, INT_MAX, &j->max_depth)) return 100 + cli_usage_error(ctx, cmd, "--max-depth expects a number");
+    return 0;
+  default: return 1;
+  }
+}
+
+/* ---- helpers ---- */
+
+static int mkdirs_for(const char *file) {
+  char buf[PATH_MAX];
+  if (snprintf(buf, sizeof buf, "%s", file) >= (int)sizeof buf) return -1;
+  char *slash = strrchr(buf, '/');
+  if (!slash) return 0;
+  *slash = 0;
+  for (char *p = buf + 1; *p; p++) {
+    if (*p != '/') continue;
+    *p = 0;
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+    *p = '/';
+  }
+  if (buf[0] && mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+  return access(buf[0] ? buf : "/", W_OK | X_OK) == 0 ? 0 : -1;
+}
+
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n) {
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 0x100000001b3ULL;
+  return h;
+}
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+typedef struct progress {
+  bool tty, quiet;
+  int frame_i, n_frames, spp;
+  double t0;
+  uint64_t rays_done;
+  double ray_secs;
+  int last_pct;
+} progress;
+
+static void progress_tiles(void *user, int done, int total) {
+  progress *p = user;
+  if (!p->tty || p->quiet) return;
+  int pct = (int)(100.0 * (p->frame_i + (double)done / total) / p->n_frames);
+  if (pct == p->last_pct && done != total) return;
+  p->last_pct = pct;
+  double el = now_s() - p->t0;
+  double frac = (p->frame_i + (double)done / total) / p->n_frames;
+  double eta = frac > 0 ? el / frac - el : 0;
+  char bar[31];
+  int fill = (int)(frac * 30);
+  for (int i = 0; i < 30; i++) bar[i] = i < fill ? '#' : '-';
+  bar[30] = 0;
+  double rps = p->ray_secs > 0 ? p->rays_done / p->ray_secs : 0;
+  fprintf(stderr, "\r[%s] %3d%% frame %d/%d  %d spp  %.2f Mrays/s  ETA %.0fs   ", bar, pct, p->frame_i + 1,
+          p->n_frames, p->spp, rps * 1e-6, eta);
+  fflush(stderr);
+}
+
+static const char *find_default_scene(char *buf, size_t n) {
+  const char *env = getenv("MOBRENDER_DATA");
+  if (env && *env) {
+    if ((size_t)snprintf(buf, n, "%s/default.json", env) >= n) return NULL;
+    return buf;
+  }
+  char exe[PATH_MAX];
+  ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (len <= 0) return NULL;
+  exe[len] = 0;
+  char *slash = strrchr(exe, '/');
+  if (!slash) return NULL;
+  *slash = 0;
+  if ((size_t)snprintf(buf, n, "%.*s/../scenes/default.json", (int)(n > 64 ? n - 64 : 1), exe) >= n) return NULL;
+  return buf;
+}
+
+static void aov_to_main(rt_film *f, const char *look, bool png) {
+  size_t n = (size_t)f->width * f->height;
+  for (size_t i = 0; i < n; i++) {
+    float *p = &f->rgba[i * 4], a = p[3];
+    float v[3] = {0, 0, 0};
+    if (strcmp(look, "albedo") == 0 && f->albedo) memcpy(v, &f->albedo[i * 3], sizeof v);
+    else if (strcmp(look, "normal") == 0 && f->normal) {
+      memcpy(v, &f->normal[i * 3], sizeof v);
+      if (png && a > 0)
+        for (int k = 0; k < 3; k++) v[k] = v[k] * 0.5f + 0.5f;
+    } else if (strcmp(look, "depth") == 0 && f->depth) v[0] = v[1] = v[2] = f->depth[i];
+    else if (strcmp(look, "id") == 0 && f->id) {
+      if (png) { /* a stable colour per (object, bone) */
+        uint32_t h = (uint32_t)(f->id[i * 2] * 7919 + f->id[i * 2 + 1] * 104729);
+        h = (h ^ (h >> 16)) * 0x45d9f3bU;
+        h ^= h >> 16;
+        if (f->id[i * 2] > 0)
+          v[0] = (h & 255) / 255.0f, v[1] = ((h >> 8) & 255) / 255.0f, v[2] = ((h >> 16) & 255) / 255.0f;
+      } else v[0] = f->id[i * 2], v[1] = f->id[i * 2 + 1];
+    } else if (strcmp(look, "alpha") == 0) v[0] = v[1] = v[2] = 1;
+    float cov = a > 0 ? 1.0f : 0.0f; /* AOVs come from the pixel-centre ray: coverage is 0/1 there */
+    if (strcmp(look, "alpha") == 0) cov = a;
+    for (int k = 0; k < 3; k++) p[k] = v[k] * cov;
+    p[3] = cov;
+  }
+}
+
+static unsigned aov_bits(const char *name) {
+  if (strcmp(name, "albedo") == 0) return RT_AOV_ALBEDO;
+  if (strcmp(name, "normal") == 0) return RT_AOV_NORMAL;
+  if (strcmp(name, "depth") == 0) return RT_AOV_DEPTH;
+  if (strcmp(name, "id") == 0) return RT_AOV_ID;
+  if (strcmp(name, "alpha") == 0) return RT_AOV_ALPHA;
+  return 0;
+}
+
+/* ---- the job ---- */
+
+static int rjob_run(cli_ctx *ctx, rjob *j) {
+  mr_diags *d = &ctx->diags;
+  int rc = MR_EXIT_OK;
+  scn_scene scene;
+  scn_scene_defaults(&scene);
+  bool scene_loaded = false;
+  scn_pack *pack = NULL;
+  anim_instance **inst = NULL;
+  scn_scene_entity *ents = NULL;
+  int n_ents = 0;
+  scn_override *ovs = NULL;
+  scn_anim_override anims[RJ_MAX_ANIMS];
+  rt_renderer *r = NULL;
+  rt_film film;
+  memset(&film, 0, sizeof film);
+  int *frames = NULL, n_frames = 0;
+  mr_arena arena;
+  mr_arena_init(&arena, 0);
+  anim_frame *af = NULL;
+  const anim_frame **afp = NULL;
+  scn_light *lights = NULL;
+  char pathbuf[PATH_MAX];
+  uint64_t scene_hash = 0xcbf29ce484222325ULL;
+
+  /* 1. the scene: a file, or built from --pack/--entity */
+  const char *scene_path = j->scene_path;
+  if (!scene_path && j->n_packs == 0) {
+    if (!j->turntable) {
+      rc = cli_usage_error(ctx, j->cmd, "give a scene file");
+      goto done;
+    }
+    scene_path = find_default_scene(pathbuf, sizeof pathbuf);
+    if (!scene_path) {
+      mr_error(d, RJ_E_CLI, NULL, "cannot locate the built-in default scene (set MOBRENDER_DATA to the scenes folder)");
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+  }
+  if (scene_path) {
+    scene_loaded = true;
+    if (!scn_scene_load(&scene, scene_path, d)) {
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+    FILE *sf = fopen(scene_path, "rb");
+    if (sf) {
+      char b[4096];
+      size_t k;
+      while ((k = fread(b, 1, sizeof b, sf)) > 0) scene_hash = fnv1a(scene_hash, b, k);
+      fclose(sf);
+    }
+  }
+  /* the entities to render */
+  if (!scene_path || (j->n_packs > 0 && j->entity)) {
+    if (!j->entity) {
+      rc = cli_usage_error(ctx, j->cmd, "--pack needs --entity ID");
+      goto done;
+    }
+    n_ents = 1;
+    ents = calloc(1, sizeof *ents);
+    if (!ents) goto oom;
+    ents[0].identifier = j->entity;
+    ents[0].name = j->entity;
+  } else {
+    n_ents = scene.n_entities;
+    ents = calloc((size_t)(n_ents > 0 ? n_ents : 1), sizeof *ents);
+    if (!ents) goto oom;
+    int keep = 0;
+    for (int i = 0; i < scene.n_entities; i++) {
+      const scn_scene_entity *e = &scene.entities[i];
+      if (j->entity && !((e->name && strcmp(e->name, j->entity) == 0) ||
+                         (e->identifier && strcmp(e->identifier, j->entity) == 0)))
+        continue;
+      ents[keep++] = *e;
+    }
+    n_ents = keep;
+    if (n_ents == 0) {
+      mr_error(d, RJ_E_CLI, NULL, "%s: %s", scene_path ? scene_path : "scene",
+               j->entity ? "no entity of that name in the scene" : "the scene has no entity");
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+  }
+  scene_hash = fnv1a(scene_hash, &n_ents, sizeof n_ents);
+  /* command-line settings override the scene's (queries, variables, animations) */
+  ovs = calloc((size_t)n_ents * 2, sizeof(scn_override) * (RJ_MAX_SETS + 64));
+  for (int a = 0; a < j->n_anims; a++) anims[a] = (scn_anim_override){.name = j->anims[a], .speed = 1, .weight = 1};
+  if (!ovs) goto oom;
+  for (int i = 0; i < n_ents; i++) {
+    scn_scene_entity *e = &ents[i];
+    scn_override *qs = ovs + (size_t)i * 2 * (RJ_MAX_SETS + 64), *vs = qs + RJ_MAX_SETS + 64;
+    int nq = 0, nv = 0;
+    for (int k = 0; k < e->n_queries && nq < 64; k++) qs[nq++] = e->queries[k];
+    for (int k = 0; k < e->n_variables && nv < 64; k++) vs[nv++] = e->variables[k];
+    for (int k = 0; k < j->n_sets; k++) {
+      if (strncmp(j->sets[k].name, "query.", 6) == 0) qs[nq++] = j->sets[k];
+      else vs[nv++] = j->sets[k];
+      scene_hash = fnv1a(scene_hash, j->sets[k].name, strlen(j->sets[k].name));
+      scene_hash = fnv1a(scene_hash, &j->sets[k].value, sizeof(float));
+    }
+    e->queries = qs, e->n_queries = nq, e->variables = vs, e->n_variables = nv;
+    if (j->n_anims > 0) e->animations = anims, e->n_animations = j->n_anims;
+  }
+  for (int a = 0; a < j->n_anims; a++) scene_hash = fnv1a(scene_hash, j->anims[a], strlen(j->anims[a]));
+
+  /* 2. options: scene, then overrides */
+  rt_options o;
+  rt_options_defaults(&o);
+  rt_options_from_scene(&o, &scene.render);
+  if (j->width) o.width = j->width;
+  if (j->height) o.height = j->height;
+  if (j->spp != -1) o.spp = j->spp;
+  if (j->max_depth != -1) o.max_depth = j->max_depth;
+  if (j->seed >= 0) o.seed = (unsigned)j->seed;
+  if (j->has_exposure) o.exposure = j->exposure;
+  if (j->ground == 0) o.ground = false;
+  if (j->ground == 1) o.ground = true;
+  if (j->catcher == 0) o.shadow_catcher = false;
+  if (j->catcher == 1) o.shadow_catcher = true;
+  o.threads = j->threads;
+  const char *look = j->look ? j->look : (o.look == RT_LOOK_GAME ? "game" : "path");
+  const char *aov_look = NULL;
+  if (strcmp(look, "game") == 0) o.look = RT_LOOK_GAME;
+  else if (strcmp(look, "path") == 0) o.look = RT_LOOK_PATH;
+  else if (aov_bits(look)) {
+    aov_look = look;
+    o.look = RT_LOOK_GAME;
+    o.aovs |= aov_bits(look);
+  } else {
+    rc = cli_usage_error(ctx, j->cmd, "--look expects path, game, albedo, normal, depth, id or alpha; got '%s'", look);
+    goto done;
+  }
+  scene_hash = fnv1a(scene_hash, &o.width, sizeof o.width);
+  scene_hash = fnv1a(scene_hash, &o.height, sizeof o.height);
+  scene_hash = fnv1a(scene_hash, &o.spp, sizeof o.spp);
+  /* outputs: -o replaces the scene's first output pattern */
+  const char *pattern = j->pattern;
+  if (!pattern && scene.n_outputs > 0) pattern = scene.outputs[0].pattern;
+  if (!pattern) pattern = j->export_obj ? "out/posed.obj" : "out/render.####.png";
+  if (!aov_look && scene.n_outputs > 0 && !j->pattern)
+    for (int i = 0; i < scene.outputs[0].n_aovs; i++) o.aovs |= aov_bits(scene.outputs[0].aovs[i]);
+  if (!aov_look && j->pattern && strstr(pattern, ".exr") && scene.n_outputs > 0)
+    for (int i = 0; i < scene.outputs[0].n_aovs; i++) o.aovs |= aov_bits(scene.outputs[0].aovs[i]);
+
+  /* 3. frames */
+  if (j->export_obj) {
+    frames = malloc(sizeof(int));
+    if (!frames) goto oom;
+    frames[0] = j->export_frame;
+    n_frames = 1;
+  } else if (j->turntable) {
+    int nt = j->turntable_frames > 0 ? j->turntable_frames
+                                     : (scene.camera.turntable_frames > 0 ? scene.camera.turntable_frames : 24);
+    scene.camera.turntable = true;
+    scene.camera.turntable_frames = nt;
+    if (j->frames) {
+      if (!rt_frames_parse(j->frames, &frames, &n_frames, d)) {
+        rc = MR_EXIT_INPUT;
+        goto done;
+      }
+    } else {
+      frames = malloc(sizeof(int) * (size_t)nt);
+      if (!frames) goto oom;
+      for (int i = 0; i < nt; i++) frames[i] = i;
+      n_frames = nt;
+    }
+  } else if (j->frames) {
+    if (!rt_frames_parse(j->frames, &frames, &n_frames, d)) {
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+  } else {
+    int a = scene.render.frame_start, b = scene.render.frame_end, s = scene.render.frame_step > 0 ? scene.render.frame_step : 1;
+    if (b < a) b = a;
+    n_frames = (b - a) / s + 1;
+    frames = malloc(sizeof(int) * (size_t)n_frames);
+    if (!frames) goto oom;
+    for (int i = 0; i < n_frames; i++) frames[i] = a + i * s;
+  }
+  for (int i = 0; i < n_frames; i++)
+    if (frames[i] < 0) {
+      mr_error(d, RT_E_FRAMES, NULL, "frame %d is negative", frames[i]);
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+  bool sequence = n_frames > 1 || j->turntable || (j->frames != NULL);
+  if (!j->export_obj && n_frames > 1 && !strchr(pattern, '#')) {
+    /* distinct names per frame: insert .#### before the extension */
+  }
+
+  /* 4. lights: scene's; --env replaces them with one environment map */
+  int n_lights = scene.n_lights;
+  const scn_light *lp = scene.lights;
+  if (j->env_map) {
+    lights = calloc(1, sizeof *lights);
+    if (!lights) goto oom;
+    lights[0].kind = SCN_LIGHT_ENV;
+    lights[0].color[0] = lights[0].color[1] = lights[0].color[2] = 1;
+    lights[0].intensity = 1;
+    lights[0].env_map = j->env_map;
+    lp = lights, n_lights = 1;
+  }
+
+  /* 5. renderer (validates sizes, spp, env maps: exit 3) and output folder, before any work */
+  r = rt_renderer_create(&o, lp, n_lights, d);
+  if (!r) {
+    rc = MR_EXIT_INPUT;
+    goto done;
+  }
+  {
+    char first[PATH_MAX];
+    if (!rt_pattern_expand(pattern, frames[0], sequence && !j->export_obj, first, sizeof first)) {
+      mr_error(d, RT_E_PATTERN, NULL, "output pattern '%s' is too long", pattern);
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+    if (mkdirs_for(first) != 0) {
+      mr_loc loc = {.file = first};
+      mr_error(d, RT_E_OUTPUT, &loc, "the output folder cannot be created or written: %s", strerror(errno ? errno : EACCES));
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+    const char *ext = strrchr(first, '.');
+    if (!j->export_obj && !(ext && (strcasecmp(ext, ".png") == 0 || strcasecmp(ext, ".exr") == 0))) {
+      mr_error(d, RT_E_OUTPUT, NULL, "output '%s': use a .png or .exr name", first);
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+  }
+  if (!rt_film_init(&film, o.width, o.height, o.aovs)) {
+    mr_error(d, RT_E_OPTIONS, NULL, "out of memory for a %dx%d film", o.width, o.height);
+    rc = MR_EXIT_INTERNAL;
+    goto done;
+  }
+
+  /* 6. packs and instances */
+  const char *packs[CLI_MAX_PACKS * 2];
+  int n_packs = 0;
+  for (int i = 0; i < scene.n_packs && n_packs < CLI_MAX_PACKS; i++) packs[n_packs++] = scene.packs[i];
+  for (int i = 0; i < j->n_packs; i++) packs[n_packs++] = j->packs[i];
+  if (n_packs == 0) {
+    mr_error(d, RJ_E_CLI, NULL, "no resource pack: give --pack DIR or list packs in the scene");
+    rc = MR_EXIT_INPUT;
+    goto done;
+  }
+  pack = scn_pack_open(packs, n_packs, d);
+  if (!pack) {
+    rc = MR_EXIT_INPUT;
+    goto done;
+  }
+  inst = calloc((size_t)n_ents, sizeof *inst);
+  af = calloc((size_t)n_ents, sizeof *af);
+  afp = calloc((size_t)n_ents, sizeof *afp);
+  if (!inst || !af || !afp) goto oom;
+  float fps = scene.render.fps > 0 ? scene.render.fps : 20.0f;
+  for (int i = 0; i < n_ents; i++) {
+    const scn_entity *E = scn_pack_entity(pack, ents[i].identifier);
+    if (!E) {
+      mr_error(d, RJ_E_CLI, NULL, "no client entity '%s' in the pack stack", ents[i].identifier ? ents[i].identifier : "");
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+    scn_pack_load_textures(pack, E, d);
+    anim_options ao = {&ents[i], fps};
+    inst[i] = anim_instance_create(pack, E, &ao, d);
+    if (!inst[i]) {
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+  }
+  if (d->n_errors) {
+    rc = MR_EXIT_INPUT;
+    goto done;
+  }
+
+  /* 7. framing reference: the bounds of the scene's first frame (turntable: frame 0), so a
+   * frame's camera never depends on which other frames this run renders (shards, --frames) */
+  float bmin[3] = {-0.5f, 0, -0.5f}, bmax[3] = {0.5f, 1, 0.5f};
+  {
+    int ref = j->turntable ? 0 : (j->export_obj ? j->export_frame : scene.render.frame_start);
+    mr_arena_reset(&arena);
+    for (int i = 0; i < n_ents; i++) {
+      if (!anim_instance_frame(inst[i], ref, &arena, &af[i], d)) goto oom;
+      afp[i] = &af[i];
+    }
+    if (!rt_renderer_begin_frame(r, afp, n_ents, ref, d)) {
+      rc = MR_EXIT_INTERNAL;
+      goto done;
+    }
+    if (!rt_renderer_bounds(r, bmin, bmax)) mr_warning(d, RT_W_EMPTY, NULL, "frame %d: nothing visible to frame", ref);
+  }
+
+  /* 8. frames */
+  progress pg = {.tty = isatty(STDERR_FILENO) && !ctx->quiet, .quiet = ctx->quiet, .spp = o.look == RT_LOOK_PATH ? o.spp : 1,
+                 .t0 = now_s(), .last_pct = -1};
+  int todo = 0;
+  for (int i = 0; i < n_frames; i++)
+    if (j->shard_n <= 1 || i % j->shard_n == j->shard_k) todo++;
+  pg.n_frames = todo > 0 ? todo : 1;
+  /* the progress callback runs on render threads under the renderer's lock */
+  rt_renderer_destroy(r);
+  o.progress = progress_tiles;
+  o.progress_user = &pg;
+  r = rt_renderer_create(&o, lp, n_lights, d);
+  if (!r) {
+    rc = MR_EXIT_INPUT;
+    goto done;
+  }
+  int done_frames = 0;
+  for (int fi = 0; fi < n_frames; fi++) {
+    if (j->shard_n > 1 && fi % j->shard_n != j->shard_k) continue;
+    int frame = frames[fi];
+    mr_arena_reset(&arena);
+    for (int i = 0; i < n_ents; i++) {
+      if (!anim_instance_frame(inst[i], frame, &arena, &af[i], d)) goto oom;
+      afp[i] = &af[i];
+    }
+    if (!rt_renderer_begin_frame(r, afp, n_ents, frame, d)) {
+      rc = MR_EXIT_INTERNAL;
+      goto done;
+    }
+    if (j->export_obj) {
+      if (mkdirs_for(pattern) != 0 || !rt_renderer_export_obj(r, pattern, d)) {
+        rc = MR_EXIT_INTERNAL;
+        goto done;
+      }
+      if (!ctx->quiet) fprintf(stderr, "exported frame %d: %s (%d quads)\n", frame, pattern, rt_renderer_stats(r)->n_quads);
+      break;
+    }
+    rt_camera cam;
+    rt_camera_setup(&scene.camera, frame, bmin, bmax, (float)o.width / (float)o.height, &cam);
+    pg.frame_i = done_frames;
+    if (!rt_renderer_render(r, &cam, &film, d)) {
+      rc = MR_EXIT_INTERNAL;
+      goto done;
+    }
+    const rt_stats *st = rt_renderer_stats(r);
+    pg.rays_done += st->camera_rays + st->bounce_rays + st->shadow_rays;
+    pg.ray_secs += st->render_seconds;
+    if (aov_look) aov_to_main(&film, aov_look, strstr(pattern, ".png") != NULL);
+    char out[PATH_MAX], hash[24];
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)scene_hash);
+    rt_pattern_expand(pattern, frame, sequence, out, sizeof out);
+    if (!rt_film_write(&film, out, frame, frame / fps, o.look == RT_LOOK_PATH ? o.spp : 1, o.seed, hash, look, d)) {
+      rc = MR_EXIT_INTERNAL;
+      goto done;
+    }
+    done_frames++;
+    if (!ctx->quiet) {
+      double rays = (double)(st->camera_rays + st->bounce_rays + st->shadow_rays);
+      if (pg.tty) fprintf(stderr, "\r\033[K");
+      fprintf(stderr, "frame %d (%d/%d): %s  %.2fs  %.2f Mrays/s  build %.2f ms\n", frame, done_frames, pg.n_frames, out,
+              st->render_seconds, st->render_seconds > 0 ? rays / st->render_seconds * 1e-6 : 0.0,
+              st->build_seconds * 1e3);
+    }
+  }
+  if (!ctx->quiet && !j->export_obj)
+    fprintf(stderr, "%d frame%s in %.1fs\n", done_frames, done_frames == 1 ? "" : "s", now_s() - pg.t0);
+  if (rc == MR_EXIT_OK && d->n_errors) rc = MR_EXIT_INPUT;
+  goto done;
+oom:
+  mr_error(d, RJ_E_CLI, NULL, "out of memory");
+  rc = MR_EXIT_INTERNAL;
+done:
+  if (inst)
+    for (int i = 0; i < n_ents; i++) anim_instance_destroy(inst[i]);
+  free(inst);
+  free(af);
+  free(afp);
+  rt_renderer_destroy(r);
+  rt_film_fini(&film);
+  if (pack) scn_pack_close(pack);
+  mr_arena_fini(&arena);
+  free(frames);
+  free(lights);
+  free(ovs);
+  free(ents);
+  for (int i = 0; i < j->n_sets; i++) {
+    free((char *)j->sets[i].name);
+    free((char *)j->sets[i].str);
+  }
+  if (scene_loaded) scn_scene_fini(&scene);
+  return rc;
+}
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: mobrender render SCENE.json [options]\n"
+          "\n"
+          "Renders what a scene file describes (entities, camera, lights, render settings, outputs);\n"
+          "the options below override the scene's settings.\n"
+          "\n"
+          "options:\n%s"
+          "  --help              this text\n"
+          "\n"
+          "exit codes: 0 every frame written, 2 usage, 3 bad input (scene, sizes, spp, env map,\n"
+          "unwritable output folder; nothing is written), 4 internal or I/O error\n"
+          "documentation: docs/rendering.md\n",
+          rjob_options_help);
+}
+
+/* Options of all three commands; `cmd` selects the behaviour. */
+int rjob_main(cli_ctx *ctx, int argc, char **argv, const char *cmd, void (*usage_fn)(FILE *)) {
+  rjob j;
+  rjob_defaults(&j, cmd);
+  bool tt = strcmp(cmd, "turntable") == 0, ex = strcmp(cmd, "export") == 0;
+  j.turntable = tt;
+  j.export_obj = ex;
+  bool have_frame = false;
+  int c;
+  while ((c = getopt_long(argc, argv, "o:", rjob_long_options, NULL)) != -1) {
+    if (c == O_HELP) {
+      usage_fn(stdout);
+      for (int i = 0; i < j.n_sets; i++) free((char *)j.sets[i].name), free((char *)j.sets[i].str);
+      return MR_EXIT_OK;
+    }
+    if (c == O_FRAME) {
+      if (!ex) return cli_usage_error(ctx, cmd, "use --frames (--frame is for export)");
+      if (!parse_int_arg(optarg, 0, INT_MAX, &j.export_frame)) return cli_usage_error(ctx, cmd, "--frame expects a number >= 0");
+      have_frame = true;
+      continue;
+    }
+    if (c == O_FRAMES && tt) {
+      int n;
+      if (parse_int_arg(optarg, INT_MIN, INT_MAX, &n)) {
+        if (n < 1 || n > 100000) return cli_usage_error(ctx, cmd, "--frames N expects 1..100000 frames per turn");
+        j.turntable_frames = n;
+        continue;
+      }
+    }
+    if (c == O_FRAMES && ex) return cli_usage_error(ctx, cmd, "use --frame N");
+    int r = rjob_parse_common(&j, ctx, c, optarg);
+    if (r >= 100) return r - 100;
+    if (r == 1) return cli_usage_error(ctx, cmd, "unknown option");
+  }
+  (void)have_frame;
+  if (optind < argc) j.scene_path = argv[optind++];
+  if (optind < argc) return cli_usage_error(ctx, cmd, "unexpected argument '%s'", argv[optind]);
+  if (!tt && !j.scene_path && j.n_packs == 0) return cli_usage_error(ctx, cmd, "give a scene file");
+  if (ex && !j.pattern) return cli_usage_error(ctx, cmd, "give -o FILE.obj");
+  return rjob_run(ctx, &j);
+}
+
+int cmd_render(cli_ctx *ctx, int argc, char **argv) { return rjob_main(ctx, argc, argv, "render", usage); }
