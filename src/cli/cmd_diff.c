@@ -44,12 +44,24 @@ typedef struct diff_opts {
   const char *name;        /* --name: suite name */
 } diff_opts;
 
+/* Channels judged together: "colour" (the main layer's non-alpha channels), each EXR layer
+ * ("albedo", "depth" …), and "alpha" (the main A) last. Alpha and a layer named "alpha" use
+ * the alpha thresholds. */
+#define DIFF_MAX_GROUPS 12
+typedef struct diff_group {
+  char name[32];
+  int c0, c1;              /* channel range in the regrouped buffers */
+  bool alpha;
+  img_compare_result m;
+} diff_group;
+
 typedef struct diff_case {
   const char *name, *new_path, *ref_path;
   int frame;               /* -1 outside sequences */
   verdict v;
-  bool compared, has_alpha;
-  img_compare_result col, alp;
+  bool compared;
+  int n_groups;
+  diff_group g[DIFF_MAX_GROUPS];
   int width, height, nchannels;
   char msg[1024];
   double seconds;
@@ -266,29 +278,66 @@ static bool parse_frames(const char *spec, int **frames, int *n, int *cap) {
 
 /* ---- comparing one case -------------------------------------------------------------- */
 
-static bool is_alpha_name(const char *n) { return strcmp(n, "A") == 0; }
+/* The group a channel belongs to: "alpha" for A, the layer for "layer.X", else "colour". */
+static void group_of(const char *ch, char *dst, size_t n) {
+  const char *dot = strrchr(ch, '.');
+  if (strcmp(ch, "A") == 0) snprintf(dst, n, "alpha");
+  else if (dot && dot != ch) snprintf(dst, n, "%.*s", (int)(dot - ch), ch);
+  else snprintf(dst, n, "colour");
+}
 
-/* Copies b with its colour channels first and its alpha channel(s) last; returns the number
- * of colour channels. Channel order is the comparison's business, not the file's. */
-static int colour_first(const img_buf *b, img_buf *out) {
+/* Copies b with its channels regrouped (colour, then layers in file order, then alpha) and
+ * fills groups[]; returns the number of groups, -1 when out of memory. Channel order is the
+ * comparison's business, not the file's. Channels beyond IMG_MAX_NAMED count as colour. */
+static int regroup(const img_buf *b, img_buf *out, diff_group *groups) {
   memset(out, 0, sizeof *out);
-  int nc = b->nchannels, k = 0, map[64];
-  if (nc > 64) nc = 64;
-  for (int c = 0; c < nc; c++)
-    if (c >= IMG_MAX_NAMED || !is_alpha_name(b->channel_names[c])) map[k++] = c;
-  int ncol = k;
-  for (int c = 0; c < nc && c < IMG_MAX_NAMED; c++)
-    if (is_alpha_name(b->channel_names[c])) map[k++] = c;
+  int nc = b->nchannels, map[256], k = 0, ng = 0;
+  if (nc > 256) nc = 256;
+  char names[DIFF_MAX_GROUPS][32];
+  int of[256];
+  /* group names in order: colour first, alpha last, layers between */
+  snprintf(names[ng++], 32, "colour");
+  for (int c = 0; c < nc; c++) {
+    char gname[32];
+    group_of(c < IMG_MAX_NAMED ? b->channel_names[c] : "", gname, sizeof gname);
+    int gi = -1;
+    for (int i = 0; i < ng; i++)
+      if (strcmp(names[i], gname) == 0) gi = i;
+    if (gi < 0 && strcmp(gname, "alpha") != 0 && ng < DIFF_MAX_GROUPS - 1) {
+      gi = ng;
+      snprintf(names[ng++], 32, "%s", gname);
+    }
+    of[c] = strcmp(gname, "alpha") == 0 ? -2 : gi < 0 ? 0 : gi; /* -2: alpha; overflow → colour */
+  }
+  snprintf(names[ng++], 32, "alpha");
+  int n_out = 0;
+  for (int gi = 0; gi < ng; gi++) {
+    int c0 = k;
+    for (int c = 0; c < nc; c++)
+      if ((gi == ng - 1 && of[c] == -2) || of[c] == gi) map[k++] = c;
+    if (k == c0) continue; /* empty group */
+    diff_group *g = &groups[n_out++];
+    memset(g, 0, sizeof *g);
+    snprintf(g->name, sizeof g->name, "%s", names[gi]);
+    g->c0 = c0, g->c1 = k;
+    g->alpha = gi == ng - 1 || strcmp(names[gi], "alpha") == 0;
+  }
   out->width = b->width, out->height = b->height, out->nchannels = nc;
   size_t np = (size_t)b->width * b->height;
-  out->data = malloc(sizeof(float) * np * (size_t)nc);
+  out->data = malloc(sizeof(float) * np * (size_t)(nc ? nc : 1));
   if (!out->data) return -1;
   for (size_t p = 0; p < np; p++)
     for (int c = 0; c < nc; c++) out->data[p * nc + c] = b->data[p * b->nchannels + map[c]];
   for (int c = 0; c < nc && c < IMG_MAX_NAMED; c++)
     snprintf(out->channel_names[c], sizeof out->channel_names[c], "%s",
              map[c] < IMG_MAX_NAMED ? b->channel_names[map[c]] : "");
-  return ncol;
+  return n_out;
+}
+
+static const diff_group *find_group(const diff_case *c, const char *name) {
+  for (int i = 0; i < c->n_groups; i++)
+    if (strcmp(c->g[i].name, name) == 0) return &c->g[i];
+  return NULL;
 }
 
 static bool write_file_copy(const char *from, const char *to) {
@@ -344,6 +393,12 @@ static bool write_display(const char *src, const img_buf *b, const char *dst, ch
   if (px) {
     for (size_t p = 0; p < np; p++)
       for (int c = 0; c < k; c++) px[p * k + c] = use->data[p * use->nchannels + idx[c]];
+    /* EXR/HDR colour is premultiplied, a PNG straight: divide by alpha for display */
+    if (k == 4 && !linear_read)
+      for (size_t p = 0; p < np; p++) {
+        float a = px[p * 4 + 3];
+        for (int c = 0; c < 3; c++) px[p * 4 + c] = a > 0 ? px[p * 4 + c] / a : 0.0f;
+      }
     img_layer l = {"", k, NULL, px, false};
     ok = img_write(dst, use->width, use->height, &l, 1, NULL, NULL, err, errsize);
     free(px);
@@ -389,14 +444,17 @@ static void write_error(diff_run *r, const char *what, const char *err) {
 
 /* Writes the diff image and the report pictures of one compared case. */
 static void write_pictures(diff_run *r, diff_case *c, int idx, const char *new_src, const char *ref_src,
-                           const img_buf *na, const img_buf *rb, const img_buf *a, const img_buf *b, int ncol) {
+                           const img_buf *na, const img_buf *rb, const img_buf *a, const img_buf *b) {
   char err[600];
   img_buf hc = {0}, ha = {0};
   bool need_heat = r->o.diff_image || r->o.report_dir;
   if (need_heat && a) {
-    if (ncol > 0 && !heat(r, a, b, 0, ncol, c->col.max_error, r->o.colour.fail, &hc, err, sizeof err))
+    /* the colour picture shows the main colour (or, without one, the first layer) */
+    const diff_group *gc = find_group(c, "colour"), *ga = find_group(c, "alpha");
+    if (!gc && c->n_groups > 0 && !c->g[0].alpha) gc = &c->g[0];
+    if (gc && !heat(r, a, b, gc->c0, gc->c1, gc->m.max_error, r->o.colour.fail, &hc, err, sizeof err))
       write_error(r, "colour difference", err);
-    if (c->has_alpha && !heat(r, a, b, ncol, a->nchannels, c->alp.max_error, r->o.alpha.fail, &ha, err, sizeof err))
+    if (ga && !heat(r, a, b, ga->c0, ga->c1, ga->m.max_error, r->o.alpha.fail, &ha, err, sizeof err))
       write_error(r, "alpha difference", err);
   }
   if (r->o.diff_image && hc.data) {
@@ -485,7 +543,6 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
     }
   }
   img_buf a = {0}, b = {0};
-  int ncol = 0;
   if (ok_new && ok_ref) {
     c->width = na.width, c->height = na.height, c->nchannels = na.nchannels;
     bool same_names = na.nchannels == rb.nchannels;
@@ -505,22 +562,20 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
                rb.width, rb.height, cn[1]);
       mr_error(&r->ctx->diags, DIFF_E_MISMATCH, &ln, "images differ in size or channels: %s", c->msg);
     } else {
-      ncol = colour_first(&na, &a);
-      int ncol_b = colour_first(&rb, &b);
-      if (ncol < 0 || ncol_b < 0) {
+      int ng = regroup(&na, &a, c->g);
+      diff_group gb[DIFF_MAX_GROUPS];
+      int ngb = regroup(&rb, &b, gb);
+      if (ng < 0 || ngb < 0) {
         c->v = V_UNREADABLE;
         snprintf(c->msg, sizeof c->msg, "out of memory");
       } else {
-        c->has_alpha = ncol < a.nchannels;
+        c->n_groups = ng;
         bool ok = true;
         int worst = 0;
-        if (ncol > 0) {
-          ok = img_compare(&a, &b, 0, ncol, &r->o.colour, &c->col, err, sizeof err);
-          if (ok && c->col.verdict > worst) worst = c->col.verdict;
-        }
-        if (ok && c->has_alpha) {
-          ok = img_compare(&a, &b, ncol, a.nchannels, &r->o.alpha, &c->alp, err, sizeof err);
-          if (ok && c->alp.verdict > worst) worst = c->alp.verdict;
+        for (int i = 0; ok && i < ng; i++) {
+          diff_group *g = &c->g[i];
+          ok = img_compare(&a, &b, g->c0, g->c1, g->alpha ? &r->o.alpha : &r->o.colour, &g->m, err, sizeof err);
+          if (ok && g->m.verdict > worst) worst = g->m.verdict;
         }
         if (!ok) {
           c->v = V_UNREADABLE;
@@ -534,7 +589,7 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
     }
   }
   write_pictures(r, c, idx, c->new_path, c->ref_path, ok_new ? &na : NULL, ok_ref ? &rb : NULL,
-                 c->compared ? &a : NULL, c->compared ? &b : NULL, ncol);
+                 c->compared ? &a : NULL, c->compared ? &b : NULL);
   img_buf_free(&a);
   img_buf_free(&b);
   img_buf_free(&na);
@@ -556,9 +611,18 @@ static void metrics_text(char *dst, size_t n, const img_compare_result *m, const
 }
 
 static const char *verdict_label(const diff_case *c) {
-  if (c->v == V_PASS && ((c->compared && (c->col.n_fail > 0 || c->alp.n_fail > 0)))) return "PASS (within tolerance)";
+  bool over = false;
+  for (int i = 0; c->compared && i < c->n_groups; i++) over |= c->g[i].m.n_fail > 0;
+  if (c->v == V_PASS && over) return "PASS (within tolerance)";
   if (c->v == V_WARN) return "WARN (passes)";
   return verdict_names[c->v];
+}
+
+/* "colour:" padded; layer names as they are */
+static const char *fmt_label(const char *name) {
+  static char buf[40];
+  snprintf(buf, sizeof buf, "%s:", name);
+  return buf;
 }
 
 static void print_case(const diff_run *r, const diff_case *c) {
@@ -566,11 +630,10 @@ static void print_case(const diff_run *r, const diff_case *c) {
   printf("%-8s %s", verdict_names[c->v], c->name);
   if (c->compared) {
     char t[300];
-    metrics_text(t, sizeof t, &c->col, &r->o.colour);
-    printf("\n  colour: %s", t);
-    if (c->has_alpha) {
-      metrics_text(t, sizeof t, &c->alp, &r->o.alpha);
-      printf("\n  alpha:  %s", t);
+    for (int i = 0; i < c->n_groups; i++) {
+      const diff_group *g = &c->g[i];
+      metrics_text(t, sizeof t, &g->m, g->alpha ? &r->o.alpha : &r->o.colour);
+      printf("\n  %-7s %s", fmt_label(g->name), t);
     }
     if (c->v == V_PASS && strcmp(verdict_label(c), "PASS") != 0) printf("\n  within tolerance (--failpercent)");
   } else if (c->msg[0]) {
@@ -707,15 +770,15 @@ static bool write_report(diff_run *r, int counts[6], const char *overall) {
       fputs("<table><tr><th></th><th>mean</th><th>RMS</th><th>PSNR dB</th><th>max error @ (x, y)</th>"
             "<th>pixels over fail</th><th>pixels over warn</th><th>thresholds</th><th>verdict</th></tr>\n",
             f);
-      html_metrics(f, "colour", &c->col, &r->o.colour);
-      if (c->has_alpha) html_metrics(f, "alpha", &c->alp, &r->o.alpha);
+      for (int g = 0; g < c->n_groups; g++)
+        html_metrics(f, c->g[g].name, &c->g[g].m, c->g[g].alpha ? &r->o.alpha : &r->o.colour);
       fputs("</table>\n", f);
     }
     fputs("<div class=\"row\">", f);
     html_pic(f, c->pic_new, "new");
     html_pic(f, c->pic_ref, "reference");
     html_pic(f, c->pic_cdiff, "colour difference");
-    html_pic(f, c->pic_adiff, c->compared && !c->has_alpha ? "alpha difference (no alpha channel)" : "alpha difference");
+    html_pic(f, c->pic_adiff, c->compared && !find_group(c, "alpha") ? "alpha difference (no alpha channel)" : "alpha difference");
     fputs("</div>\n</section>\n", f);
   }
   free(order);
@@ -780,11 +843,14 @@ static bool write_junit(diff_run *r, int counts[6], double total_seconds) {
     fputs("\" name=\"", f);
     xml_text(f, c->name);
     fprintf(f, "\" time=\"%.3f\">\n", c->seconds);
-    char col[300] = "", alp[300] = "", text[1100];
+    char col[300] = "", text[2000];
     if (c->compared) {
-      metrics_text(col, sizeof col, &c->col, &r->o.colour);
-      if (c->has_alpha) metrics_text(alp, sizeof alp, &c->alp, &r->o.alpha);
-      snprintf(text, sizeof text, "colour: %s%s%s", col, c->has_alpha ? "; alpha: " : "", alp);
+      size_t used = 0;
+      text[0] = 0;
+      for (int g = 0; g < c->n_groups && used < sizeof text; g++) {
+        metrics_text(col, sizeof col, &c->g[g].m, c->g[g].alpha ? &r->o.alpha : &r->o.colour);
+        used += (size_t)snprintf(text + used, sizeof text - used, "%s%s: %s", g ? "; " : "", c->g[g].name, col);
+      }
     } else {
       snprintf(text, sizeof text, "%s", c->msg);
     }

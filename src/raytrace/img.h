@@ -18,8 +18,9 @@ typedef struct img_buf {
 void img_buf_free(img_buf *b);
 
 /* One named layer of a multi-layer EXR. The main image has name "" and channels R,G,B,A
- * (NULL channel_names = "R","G","B","A" for 4 channels, "R","G","B" for 3, "Y" for 1);
- * its RGB is premultiplied by A (the EXR convention; what a film averaging coverage makes).
+ * (NULL channel_names = "R","G","B","A" for 4 channels, "R","G","B" for 3, "Y" for 1).
+ * Alpha: EXR stores what it is given (pass premultiplied RGB, the EXR convention); PNG
+ * stores straight alpha, so pass PNG data un-premultiplied — img_write never (un)premultiplies.
  * AOV layers are named ("albedo" → albedo.R/G/B, "depth" → depth.Z, "id" → id.ID …). */
 typedef struct img_layer {
   const char *name;
@@ -46,9 +47,9 @@ typedef struct img_meta {
 /* Details: EXR compression is one of none rle zips zip piz pxr24 b44 b44a dwaa dwab.
  * `meta` may be NULL; it becomes the EXR header attributes mobrender:frame (int),
  * mobrender:time (float), mobrender:spp (int), mobrender:seed (unsigned), mobrender:scene_hash,
- * mobrender:look and Software (strings); PNGs carry the same as text chunks. The PNG main
- * layer is un-premultiplied in linear light before the sRGB encode (alpha stays linear
- * coverage). The main layer is the one named "" (or NULL), else the first one. Other
+ * mobrender:look and Software (strings); PNGs carry the same as text chunks. PNG: RGB is
+ * sRGB-encoded, alpha stays linear coverage, values are clamped to 0..1 and rounded to 8 bits.
+ * The main layer is the one named "" (or NULL), else the first one. Other
  * extensions are refused (case-insensitive .exr / .png only). Atomic: the file
  * is written as ".<name>.tmp-<pid>-<n>" in the target folder and renamed; on any failure
  * nothing is left behind (an existing file at `path` is kept unchanged). Thread-safe. */

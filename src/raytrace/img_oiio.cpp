@@ -205,17 +205,13 @@ bool write_png(const char *path, int w, int h, const img_layer *layers, int n_la
   for (int c = 0; c < nc; c++) spec.channelnames.push_back(names[c]);
   int alpha = (nc == 4 || nc == 2) ? nc - 1 : -1;
   spec.alpha_channel = alpha;
-  // Wrap the caller's pixels (read only) and build the 8-bit-ready copy through OIIO.
+  // Wrap the caller's (straight-alpha) pixels, read only; linear → sRGB on the colour
+  // channels only (alpha is coverage and stays linear; no unpremultiply: see img.h).
   ImageBuf src(spec, const_cast<float *>(l->data));
-  ImageBuf straight, encoded;
-  bool ok = true;
-  if (alpha >= 0) ok = ImageBufAlgo::unpremult(straight, src);
-  else ok = straight.copy(src);
-  // linear → sRGB on the colour channels only (alpha is coverage, stays linear)
-  if (ok) ok = ImageBufAlgo::colorconvert(encoded, straight, "linear", "sRGB", false);
-  if (!ok) {
-    std::string e = straight.geterror();
-    if (e.empty()) e = encoded.geterror();
+  ImageBuf encoded;
+  if (!ImageBufAlgo::colorconvert(encoded, src, "linear", "sRGB", false)) {
+    std::string e = encoded.geterror();
+    if (e.empty()) e = src.geterror();
     set_err(err, errsize, "%s: %s", path, oiio_error(e).c_str());
     return false;
   }

@@ -59,6 +59,14 @@ expect 0 "alpha own threshold" -- "$M" diff c.png a.png --fail 0.004 --alpha-fai
 # EXR in linear values
 expect 0 "exr within fail" -- "$M" diff e2.exr e1.exr --fail 0.004
 expect 1 "exr over fail" -- "$M" diff e2.exr e1.exr --fail 0.0005
+# multi-layer EXR: each layer judged as its own group (depth.Z off by 0.1 here)
+oiiotool --pattern constant:color=0.5,0.5,0.5,1,3.0,0.2,0.3 16x8 7 --chnames R,G,B,A,depth.Z,albedo.R,albedo.G \
+  -d half -o l1.exr --addc 0,0,0,0,0.125,0,0 -d half -o l2.exr
+expect 1 "layers" -- "$M" diff l2.exr l1.exr --fail 0.004
+has "colour: identical"
+has "albedo: identical"
+has "depth:  mean 0.125 .* max 0.125 @ (0, 0); 128 px (100%) > 0.004"
+has "alpha:  identical"
 # mismatches and unreadable inputs
 expect 2 "size mismatch" -- "$M" diff small.png a.png
 has "MISMATCH"

@@ -140,8 +140,8 @@ static void test_png_srgb(void) {
     px[i * 4 + 2] = i == 7 ? 3.0f : 0.0f; /* over-range clamps to 255 */
     px[i * 4 + 3] = 1.0f;
   }
-  /* a premultiplied half-covered pixel: straight colour 0.5, alpha 0.5 */
-  px[10 * 4 + 0] = px[10 * 4 + 1] = px[10 * 4 + 2] = 0.25f;
+  /* a half-covered pixel, straight alpha as PNG wants it: colour 0.5, alpha 0.5 */
+  px[10 * 4 + 0] = px[10 * 4 + 1] = px[10 * 4 + 2] = 0.5f;
   px[10 * 4 + 3] = 0.5f;
   img_layer l = {NULL, 4, NULL, px, false};
   img_meta meta = {3, 0.125f, 16, 7u, NULL, "mobrender 0.1.0", "game"};
@@ -166,7 +166,7 @@ static void test_png_srgb(void) {
   if (b.data) {
     CHECK_NEAR(b.data[7 * 4 + 2], 1.0, 0);
     CHECK_NEAR(b.data[3], 1.0, 0);
-    /* straight alpha: colour = sRGB(0.25 / 0.5) = 0.7354 → 188/255, alpha 0.5 → 127 or 128 */
+    /* stored as given (never premultiplied): colour sRGB(0.5) = 0.7354 → 188/255, alpha 0.5 → 128 */
     CHECK_NEAR(b.data[10 * 4 + 0] * 255.0, srgb_encode(0.5) * 255.0, 1.0);
     CHECK_NEAR(b.data[10 * 4 + 3] * 255.0, 127.5, 0.51);
   }
