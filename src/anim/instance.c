@@ -788,8 +788,10 @@ static void simulate_to(anim_instance *I, int f) {
 
 static void entity_to_world(const scn_scene_entity *P, float m[16]) {
   float yaw = P ? P->yaw : 0.0f;
-  float a = (180.0f - yaw) * (float)(M_PI / 180.0);
-  float c = cosf(a), s = sinf(a), k = 1.0f / 16.0f;
+  double a = (180.0 - (double)yaw) * (M_PI / 180.0);
+  float c = (float)cos(a), s = (float)sin(a), k = 1.0f / 16.0f;
+  if (fabsf(c) < 1e-7f) c = 0.0f; /* exact quarter turns: no 1e-8 residue in reports */
+  if (fabsf(s) < 1e-7f) s = 0.0f;
   memset(m, 0, sizeof(float) * 16);
   /* column-major: T(pos) · Ry(a) · S(1/16) */
   m[0] = c * k;
