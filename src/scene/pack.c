@@ -298,11 +298,13 @@ static const scn_texture *cb_texture(void *u, const char *ref, int pack, const s
     scn_map_put(&p->texs, ref, t);
     return &t->t;
   }
+  bool escaped = false;
   for (int k = p->n_roots - 1; k >= 0 && t->pack < 0; k--) /* later packs override */
     for (int e = 0; e < 4; e++) {
       char real[PATH_MAX];
       lookup l = find_in_pack(p->roots[k], ref, tex_ext[e], real);
       if (l == ESCAPES) {
+        escaped = true;
         scn_diag_where(p->diags, MR_ERROR, SCN_E_PATH_ESCAPE, w,
                        "texture \"%s%s\" resolves outside the pack root %s: refused", ref, tex_ext[e], p->names[k]);
         continue;
@@ -316,7 +318,7 @@ static const scn_texture *cb_texture(void *u, const char *ref, int pack, const s
         break;
       }
     }
-  if (t->pack < 0 && safe_ref(ref))
+  if (t->pack < 0 && !escaped)
     scn_diag_where(p->diags, MR_WARNING, SCN_W_MISSING_TEXTURE, w,
                    "texture \"%s\" not found (tried .tga, .png, .jpg, .jpeg): a magenta/black placeholder is used", ref);
   scn_map_put(&p->texs, ref, t);

@@ -59,7 +59,19 @@ scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool s
                                    int *w_out, int *h_out) {
   int w = 0, h = 0, comp = 0;
   *w_out = *h_out = 0;
-  if (len > INT32_MAX || !stbi_info_from_memory(data, (int)len, &w, &h, &comp)) return SCN_DECODE_BAD;
+  if (len > INT32_MAX) return SCN_DECODE_TOO_BIG;
+  if (!stbi_info_from_memory(data, (int)len, &w, &h, &comp)) {
+    /* stb refuses huge PNG headers in info too ("too large"): read IHDR ourselves to say how big */
+    if (len >= 24 && memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0 && memcmp(data + 12, "IHDR", 4) == 0) {
+      uint32_t pw = (uint32_t)data[16] << 24 | (uint32_t)data[17] << 16 | (uint32_t)data[18] << 8 | data[19];
+      uint32_t ph = (uint32_t)data[20] << 24 | (uint32_t)data[21] << 16 | (uint32_t)data[22] << 8 | data[23];
+      *w_out = pw > INT32_MAX ? INT32_MAX : (int)pw;
+      *h_out = ph > INT32_MAX ? INT32_MAX : (int)ph;
+      if (pw > SCN_MAX_TEXTURE_DIM || ph > SCN_MAX_TEXTURE_DIM || (uint64_t)pw * ph > SCN_MAX_TEXTURE_PIXELS)
+        return SCN_DECODE_TOO_BIG;
+    }
+    return SCN_DECODE_BAD;
+  }
   *w_out = w;
   *h_out = h;
   if (w <= 0 || h <= 0 || w > SCN_MAX_TEXTURE_DIM || h > SCN_MAX_TEXTURE_DIM ||
