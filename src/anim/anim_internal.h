@@ -104,7 +104,8 @@ struct anim_instance {
   float *qval;
   const char **qstr;
   int n_q;
-  int q_anim_time, q_delta_time, q_life_time;
+  int q_speed;                    /* query.modified_move_speed, or -1 */
+  bool hurt, on_fire;             /* from the query inputs (appearance overlays) */
 
   /* molang */
   mol_vars vars;

@@ -86,7 +86,8 @@ static const char *entity_default_material(const scn_entity *E) {
   return m ? m : "entity_alphatest";
 }
 
-static float query_input(anim_instance *I, const char *name) {
+float anim_query_input(anim_instance *I, const char *name);
+float anim_query_input(anim_instance *I, const char *name) {
   int id = mol_symtab_find_query(I->syms, name);
   return id >= 0 && id < I->n_q ? I->qval[id] : 0.0f;
 }
@@ -235,8 +236,7 @@ bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const f
   int posed_slot = -1000;
   I->ev.ctrl_node = -1;
   I->ev.anim_time = 0.0f;
-  bool hurt = query_input(I, "query.is_hurt") != 0.0f || query_input(I, "query.hurt_time") > 0.0f;
-  bool fire = query_input(I, "query.is_on_fire") != 0.0f || query_input(I, "query.is_onfire") != 0.0f;
+  bool hurt = I->hurt, fire = I->on_fire;
   if (n_rc == 0) { /* no render controller: the default resources, one layer */
     anim_layer *L = &out->layers[0];
     memset(L, 0, sizeof *L);

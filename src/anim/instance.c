@@ -11,6 +11,7 @@
 
 bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov);
 void anim_engine_vars_init(anim_instance *I);
+float anim_query_input(anim_instance *I, const char *name);
 const char *anim_query_name(const anim_instance *I, int id);
 
 /* ---- warnings ------------------------------------------------------------------------- */
@@ -393,6 +394,8 @@ anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms,
   for (int i = 0; i < nvo; i++) I->var_ov_ids[i] = P->variables[i].name ? mol_symtab_variable(I->syms, P->variables[i].name) : -1;
   if (!anim_queries_build(I, P ? P->queries : NULL, P ? P->n_queries : 0)) goto oom;
   if (!build_tree(I)) goto oom;
+  I->hurt = anim_query_input(I, "query.is_hurt") != 0.0f || anim_query_input(I, "query.hurt_time") > 0.0f;
+  I->on_fire = anim_query_input(I, "query.is_on_fire") != 0.0f || anim_query_input(I, "query.is_onfire") != 0.0f;
 
   for (int r = 0; r < entity->n_render_controllers; r++) {
     const scn_render_controller *rc = entity->render_controllers[r].rc;

@@ -11,35 +11,35 @@
 /* Every query the vanilla pack uses (docs/vanilla-stats.md) is a known input; unlisted
  * defaults are 0 (§8). Names without the "query." prefix. */
 static const char *const known_inputs[] = {
-    "is_baby", "modified_move_speed", "target_x_rotation", "variant", "target_y_rotation", "is_saddled",
-    "frame_alpha", "is_in_water", "is_spectator", "model_scale", "is_on_ground", "head_y_rotation", "is_riding",
-    "item_is_charged", "is_sitting", "is_item_equipped", "has_rider", "property", "is_sleeping",
-    "armor_color_slot", "is_sneaking", "is_celebrating", "is_grazing", "is_riding_any_entity_of_type",
-    "swell_amount", "is_angry", "is_standing", "has_target", "mark_variant", "is_swimming", "standing_scale",
-    "is_moving", "has_dash_cooldown", "hurt_time", "vertical_speed", "lie_amount", "is_admiring",
-    "main_hand_item_use_duration", "is_invisible", "has_cape", "main_hand_item_max_duration", "roll_counter",
-    "sit_amount", "is_item_name_any", "is_in_lava", "is_gliding", "is_charging", "blocking", "is_chested",
-    "invulnerable_ticks", "is_casting", "armor_texture_slot", "equipped_item_any_tag", "is_eating",
-    "item_remaining_use_duration", "is_interested", "is_crawling", "is_digging", "death_ticks",
-    "is_shield_powered", "previous_squish_value", "surface_particle_texture_coordinate",
-    "surface_particle_texture_size", "surface_particle_color", "body_y_rotation", "sleep_rotation",
-    "is_shaking_wetness", "is_dancing", "is_playing_dead", "is_jump_goal_jumping", "is_tamed", "is_using_item",
-    "kinetic_weapon_delay", "kinetic_weapon_dismount_duration", "kinetic_weapon_knockback_duration",
-    "kinetic_weapon_damage_duration", "position_delta", "structural_integrity", "sneeze_counter", "is_pregnant",
-    "is_laying_egg", "facing_target_to_range_attack", "is_stunned", "is_eating_mob", "is_roaring",
-    "get_animation_frame", "swelling_dir", "swim_amount", "head_x_rotation", "is_stalking", "is_searching",
-    "timer_flag_1", "timer_flag_2", "is_sheared", "is_powered", "is_shaking", "skin_id", "current_squish_value",
-    "fuse_time", "is_emerging", "camera_rotation", "movement_direction", "eye_target_x_rotation",
-    "eye_target_y_rotation", "hurt_direction", "is_scared", "body_x_rotation", "is_resting", "is_charged",
-    "is_carrying_block", "is_levitating", "is_croaking", "is_alive", "is_leashed", "is_delayed_attacking",
-    "timer_flag_3", "ticks_since_last_kinetic_weapon_hit", "is_sniffing", "is_sonic_boom", "has_player_rider",
-    "ground_speed", "wing_flap_position", "life_span", "texture_frame_index", "is_celebrating_special",
-    "time_since_last_vibration_detection", "cape_flap_amount", "head_roll_angle", "tail_angle",
-    "unhappy_counter", "is_emoting", "can_damage_nearby_mobs", "is_in_ui", "show_bottom",
-    "is_attached_to_entity", "is_elder", "is_ghost", "health", "is_persona_or_premium_skin", "overlay_alpha",
-    "shake_time", "equipment_count", "has_any_leashed_entity_of_type", "is_jumping", "wing_flap_speed",
-    "has_head_gear", "trade_tier", "heartbeat_phase", "shake_angle", "is_on_fire", "is_hurt", "has_armor_slot",
-    "armor_material_slot", "is_moving", "is_tamed", "is_wall_climbing", "is_breathing", "is_onfire",
+    "armor_color_slot", "armor_material_slot", "armor_texture_slot", "blocking", "body_x_rotation",
+    "body_y_rotation", "camera_rotation", "can_damage_nearby_mobs", "cape_flap_amount", "current_squish_value",
+    "death_ticks", "equipment_count", "equipped_item_any_tag", "eye_target_x_rotation", "eye_target_y_rotation",
+    "facing_target_to_range_attack", "frame_alpha", "fuse_time", "get_animation_frame", "ground_speed",
+    "has_any_leashed_entity_of_type", "has_armor_slot", "has_cape", "has_dash_cooldown", "has_head_gear",
+    "has_player_rider", "has_rider", "has_target", "head_roll_angle", "head_x_rotation", "head_y_rotation",
+    "health", "heartbeat_phase", "hurt_direction", "hurt_time", "invulnerable_ticks", "is_admiring", "is_alive",
+    "is_angry", "is_attached_to_entity", "is_baby", "is_breathing", "is_carrying_block", "is_casting",
+    "is_celebrating", "is_celebrating_special", "is_charged", "is_charging", "is_chested", "is_crawling",
+    "is_croaking", "is_dancing", "is_delayed_attacking", "is_digging", "is_eating", "is_eating_mob", "is_elder",
+    "is_emerging", "is_emoting", "is_ghost", "is_gliding", "is_grazing", "is_hurt", "is_in_lava", "is_in_ui",
+    "is_in_water", "is_interested", "is_invisible", "is_item_equipped", "is_item_name_any", "is_jump_goal_jumping",
+    "is_jumping", "is_laying_egg", "is_leashed", "is_levitating", "is_moving", "is_on_fire", "is_on_ground",
+    "is_onfire", "is_persona_or_premium_skin", "is_playing_dead", "is_powered", "is_pregnant", "is_resting",
+    "is_riding", "is_riding_any_entity_of_type", "is_roaring", "is_saddled", "is_scared", "is_searching",
+    "is_shaking", "is_shaking_wetness", "is_sheared", "is_shield_powered", "is_sitting", "is_sleeping",
+    "is_sneaking", "is_sniffing", "is_sonic_boom", "is_spectator", "is_stalking", "is_standing", "is_stunned",
+    "is_swimming", "is_tamed", "is_using_item", "is_wall_climbing", "item_is_charged",
+    "item_remaining_use_duration", "kinetic_weapon_damage_duration", "kinetic_weapon_delay",
+    "kinetic_weapon_dismount_duration", "kinetic_weapon_knockback_duration", "lie_amount", "life_span",
+    "main_hand_item_max_duration", "main_hand_item_use_duration", "mark_variant", "model_scale",
+    "modified_move_speed", "movement_direction", "overlay_alpha", "position_delta", "previous_squish_value",
+    "property", "roll_counter", "shake_angle", "shake_time", "show_bottom", "sit_amount", "skin_id",
+    "sleep_rotation", "sneeze_counter", "standing_scale", "structural_integrity", "surface_particle_color",
+    "surface_particle_texture_coordinate", "surface_particle_texture_size", "swell_amount", "swelling_dir",
+    "swim_amount", "tail_angle", "target_x_rotation", "target_y_rotation", "texture_frame_index",
+    "ticks_since_last_kinetic_weapon_hit", "time_since_last_vibration_detection", "timer_flag_1", "timer_flag_2",
+    "timer_flag_3", "trade_tier", "unhappy_counter", "variant", "vertical_speed", "wing_flap_position",
+    "wing_flap_speed",
 };
 
 static const struct {
@@ -55,23 +55,36 @@ static const struct {
  * never assigned by any pack script): they start as 0 instead of unset, so reading them is not
  * a warning. `historical_frame_*` (ender dragon) by prefix. Names without "variable.". */
 static const char *const engine_vars[] = {
-"stand_anim", "attack_time", "swim_amount", "gliding_speed_value", "first_person_item_rotation_factor", "is_brandishing_spear", 
-"leftarmswim_amount", "left_arm_swim_amount", "rightarmswim_amount", "right_arm_swim_amount", "shake_tail", "has_target", 
-"shulker.facingdirection", "attack_state", "use_item_startup_progress", "use_item_interval_progress", "is_first_person", "open_mouth", 
-"is_enchanted", "squid.tentacle_angle", "map_face_icon", "is_holding_left", "attack_animation_tick", "shulker.peekamount", 
-"liedownamount", "short_arm_offset_right", "short_arm_offset_left", "is_vertical_splitscreen", "jump_rotation", "is_paperdoll", 
-"is_holding_spyglass", "is_using_vr", "damage_nearby_mobs", "animationamountprev", "animationamount", "agent.swinganimationduration", 
-"liedownamounttail", "offer_flower_tick", "raise_arms", "crossbow_charge", "is_horizontal_splitscreen", "agent.anim_state", 
-"decortextureindex", "animation_frames_face", "animation_frames_32x32", "animation_frames_128x128", "isflashing", "is_tooting_goat_horn", 
-"is_using_brush", "has_trim", "trim_path", "agent.ishovering", "lieonplayer", "should_bow_head", 
-"rail_offset.x", "rail_offset.y", "rail_offset.z", "rail_rotation.z", "bob_animation", "player_arm_height", 
-"use_baby_geo", "glow_alpha", "goat_has_right_horn", "goat_has_left_horn", "use_blinking_animation", "tropicalfish.base", 
-"agent.easein", "agent.movespeedscalar", "agent.swinganimationtick", "is_sneaking", "tp_melee_spear_attack_arm_rotation_x", "tp_melee_spear_attack_item_rotation_x", 
-"fp_melee_spear_use_item_position_x", "fp_melee_spear_use_item_position_y", "fp_melee_spear_use_item_position_z", "fp_melee_spear_use_item_rotation_y", "fp_melee_spear_use_item_rotation_z", "fp_melee_spear_attack_item_position_x", 
-"fp_melee_spear_attack_item_position_y", "fp_melee_spear_attack_item_position_z", "fp_melee_spear_attack_item_rotation_y", "fp_melee_spear_attack_item_rotation_z", "fp_melee_spear_use_attachable_rotation_z", "fp_melee_spear_attack_attachable_rotation_z", 
-"tp_melee_spear_attack_attachable_position_z", "squid.swim_rotation", "isholdingitem", "ischarging", "is_patterned", "tropicalfish.pattern", 
-"is_dyed", "cracks_index", "player_x_rotation", 
+    "agent.anim_state", "agent.easein", "agent.ishovering", "agent.movespeedscalar", "agent.swinganimationduration",
+    "agent.swinganimationtick", "animation_frames_128x128", "animation_frames_32x32", "animation_frames_face",
+    "animationamount", "animationamountprev", "attack_animation_tick", "attack_state", "attack_time",
+    "bob_animation", "cracks_index", "crossbow_charge", "damage_nearby_mobs", "decortextureindex",
+    "first_person_item_rotation_factor", "fp_melee_spear_attack_attachable_rotation_z",
+    "fp_melee_spear_attack_item_position_x", "fp_melee_spear_attack_item_position_y",
+    "fp_melee_spear_attack_item_position_z", "fp_melee_spear_attack_item_rotation_y",
+    "fp_melee_spear_attack_item_rotation_z", "fp_melee_spear_use_attachable_rotation_z",
+    "fp_melee_spear_use_item_position_x", "fp_melee_spear_use_item_position_y",
+    "fp_melee_spear_use_item_position_z", "fp_melee_spear_use_item_rotation_y",
+    "fp_melee_spear_use_item_rotation_z", "gliding_speed_value", "glow_alpha", "goat_has_left_horn",
+    "goat_has_right_horn", "has_target", "has_trim", "is_brandishing_spear", "is_dyed", "is_enchanted",
+    "is_first_person", "is_holding_left", "is_holding_spyglass", "is_horizontal_splitscreen", "is_paperdoll",
+    "is_patterned", "is_sneaking", "is_tooting_goat_horn", "is_using_brush", "is_using_vr",
+    "is_vertical_splitscreen", "ischarging", "isflashing", "isholdingitem", "jump_rotation", "left_arm_swim_amount",
+    "leftarmswim_amount", "liedownamount", "liedownamounttail", "lieonplayer", "map_face_icon", "offer_flower_tick",
+    "open_mouth", "player_arm_height", "player_x_rotation", "rail_offset.x", "rail_offset.y", "rail_offset.z",
+    "rail_rotation.z", "raise_arms", "right_arm_swim_amount", "rightarmswim_amount", "shake_tail",
+    "short_arm_offset_left", "short_arm_offset_right", "should_bow_head", "shulker.facingdirection",
+    "shulker.peekamount", "squid.swim_rotation", "squid.tentacle_angle", "stand_anim", "swim_amount",
+    "tp_melee_spear_attack_arm_rotation_x", "tp_melee_spear_attack_attachable_position_z",
+    "tp_melee_spear_attack_item_rotation_x", "trim_path", "tropicalfish.base", "tropicalfish.pattern",
+    "use_baby_geo", "use_blinking_animation", "use_item_interval_progress", "use_item_startup_progress",
 };
+
+static int cmp_name(const void *key, const void *item) { return strcmp((const char *)key, *(const char *const *)item); }
+/* The name lists above are kept sorted (strcmp order) so lookups are a binary search. */
+static bool in_sorted(const char *name, const char *const *list, size_t n) {
+  return bsearch(name, list, n, sizeof *list, cmp_name) != NULL;
+}
 
 /* Sets the engine-provided variables of the store to 0. */
 void anim_engine_vars_init(anim_instance *I);
@@ -83,7 +96,7 @@ void anim_engine_vars_init(anim_instance *I) {
     if (!full || strncmp(full, "variable.", 9) != 0) continue;
     const char *nm = full + 9;
     bool eng = strncmp(nm, "historical_frame_", 17) == 0;
-    for (size_t k = 0; !eng && k < sizeof engine_vars / sizeof engine_vars[0]; k++) eng = strcmp(nm, engine_vars[k]) == 0;
+    if (!eng) eng = in_sorted(nm, engine_vars, sizeof engine_vars / sizeof engine_vars[0]);
     /* gliding_speed_value divides walk swings (zombie, skeleton …): 1 when not gliding [infer] */
     if (eng) I->vars.slots[id] = mol_num(strcmp(nm, "gliding_speed_value") == 0 ? 1.0f : 0.0f);
   }
@@ -128,8 +141,8 @@ static mol_value q_lerp_time(void *user, const mol_call *c) {
 static mol_value q_distance_auto(void *user, const mol_call *c) {
   anim_instance *I = inst_of(user);
   (void)c;
-  int sid = mol_symtab_find_query(I->syms, "query.modified_move_speed");
-  float speed = (sid >= 0 && sid < I->n_q) ? I->qval[sid] : 0.0f;
+  int sid = I->q_speed;
+  float speed = sid >= 0 ? I->qval[sid] : 0.0f;
   return mol_num(speed * I->ev.life_time);
 }
 
@@ -279,14 +292,15 @@ bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
       if (strcmp(nm, computed[k].name) == 0) fn = computed[k].fn;
     if (!fn && (strcmp(nm, "modified_distance_moved") == 0 || strcmp(nm, "walk_distance") == 0)) fn = q_distance_auto;
     if (!fn) {
-      for (size_t k = 0; k < sizeof known_inputs / sizeof known_inputs[0] && !fn; k++)
-        if (strcmp(nm, known_inputs[k]) == 0) fn = q_value;
+      if (in_sorted(nm, known_inputs, sizeof known_inputs / sizeof known_inputs[0])) fn = q_value;
       if (!fn && (strncmp(nm, "is_", 3) == 0 || strncmp(nm, "has_", 4) == 0)) fn = q_value;
     }
     for (size_t k = 0; k < sizeof nonzero_defaults / sizeof nonzero_defaults[0]; k++)
       if (strcmp(nm, nonzero_defaults[k].name) == 0) I->qval[id] = nonzero_defaults[k].value;
     I->qtab[id] = fn ? fn : q_unknown;
   }
+  I->q_speed = mol_symtab_find_query(I->syms, "query.modified_move_speed");
+  if (I->q_speed >= n) I->q_speed = -1;
   /* overrides replace defaults and computed values (except the animation clock) */
   for (int i = 0; i < n_ov; i++) {
     if (!ov[i].name || strncmp(ov[i].name, "query.", 6) != 0) continue;

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# pose.sh — `mobrender pose`: help and usage errors, JSON values of the seed fixture pack
+# (walk on modified_move_speed, baby_transform, the grazing controller), table output, and
+# vanilla entities when ../shared is present. Args: $1 mobrender, $2 source dir, $3 shared dir.
+set -u
+MR="$1"; SRC="$2"; SHARED="${3:-}"
+PACK="$SRC/tests/anim/data/seedpack"
+fail=0; pass=0
+ok()  { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+expect_rc() { # expected-rc description command...
+  local want="$1" what="$2"; shift 2
+  "$@" >/tmp/pose.$$.out 2>/tmp/pose.$$.err; local rc=$?
+  if [ "$rc" = "$want" ]; then ok; else bad "$what: exit $rc, expected $want"; cat /tmp/pose.$$.err >&2; fi
+}
+# first number of the named bone's field in JSON on stdin: bone_field BONE FIELD
+bone_field() {
+  tr -d '\n' | grep -o "\"name\":\"$1\",\"parent\":[^,]*,[^}]*" | head -1 |
+    grep -o "\"$2\":\[[^],]*" | head -1 | sed 's/.*\[//'
+}
+near() { awk -v a="$1" -v b="$2" -v e="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && d <= e) }'; }
+
+expect_rc 0 "--help" "$MR" pose --help
+grep -q "usage: mobrender pose" /tmp/pose.$$.out && ok || bad "--help text"
+expect_rc 2 "no arguments" "$MR" pose
+expect_rc 2 "--pack without --entity" "$MR" pose --pack "$PACK"
+expect_rc 2 "bad --set" "$MR" pose --pack "$PACK" --entity test:pig --set nonsense
+expect_rc 2 "--frame and --time" "$MR" pose --pack "$PACK" --entity test:pig --frame 1 --time 1
+expect_rc 3 "unknown entity" "$MR" pose --pack "$PACK" --entity test:nobody
+
+# walk: anim_time = modified_distance_moved = speed·T; T = 0.5 → leg0 = cos(0.5·38.17°)·80 = 75.604
+out=$("$MR" pose --pack "$PACK" --entity test:pig --set query.modified_move_speed=1 --frame 10 --json 2>/dev/null)
+v=$(printf '%s' "$out" | bone_field leg0 rotation)
+near "$v" 75.604 0.002 && ok || bad "pig leg0 rotation at frame 10: '$v'"
+v=$(printf '%s' "$out" | bone_field leg1 rotation)
+near "$v" -75.604 0.002 && ok || bad "pig leg1 rotation: '$v'"
+printf '%s' "$out" | grep -q '"format":"mobrender-pose","version":1' && ok || bad "JSON header"
+# --time picks the same frame
+out2=$("$MR" pose --pack "$PACK" --entity test:pig --set q.modified_move_speed=1 --time 0.5 --json 2>/dev/null)
+[ "$out" = "$out2" ] && ok || bad "--time 0.5 differs from --frame 10"
+# baby_transform on is_baby: head scale 2
+v=$("$MR" pose --pack "$PACK" --entity test:pig --set query.is_baby=1 --json 2>/dev/null | bone_field head scale)
+near "$v" 2 1e-6 && ok || bad "baby head scale: '$v'"
+# rest pose: setup's 90° body turn is gone
+v=$("$MR" pose --pack "$PACK" --entity test:pig --rest-pose --json 2>/dev/null | bone_field body rotation)
+near "$v" 0 1e-6 && ok || bad "rest-pose body rotation: '$v'"
+# --animation replaces the animate list: only setup plays
+v=$("$MR" pose --pack "$PACK" --entity test:pig --animation setup --set query.is_baby=1 --json 2>/dev/null | bone_field head scale)
+near "$v" 1 1e-6 && ok || bad "--animation setup: head scale '$v'"
+# sheep: grazing at 0.5 s (head down 60), back to default at frame 41
+out=$("$MR" pose --pack "$PACK" --entity test:sheep --set query.is_grazing=1 --frame 10 --json 2>/dev/null)
+printf '%s' "$out" | grep -q '"state":"grazing"' && ok || bad "sheep state at frame 10"
+v=$(printf '%s' "$out" | bone_field head rotation)
+near "$v" 60 1e-4 && ok || bad "sheep head at frame 10: '$v'"
+"$MR" pose --pack "$PACK" --entity test:sheep --set query.is_grazing=1 --frame 41 --json 2>/dev/null |
+  grep -q '"state":"default"' && ok || bad "sheep state at frame 41"
+# table for people
+"$MR" pose --pack "$PACK" --entity custom:tiger --frame 20 >/tmp/pose.$$.out 2>/dev/null
+grep -q "custom:tiger  frame 20" /tmp/pose.$$.out && grep -q "^  leg0  *30.00 0.00 0.00" /tmp/pose.$$.out && ok ||
+  bad "tiger table at frame 20"
+
+if [ -n "$SHARED" ] && [ -d "$SHARED/vanilla/resource_pack" ]; then
+  VP="$SHARED/vanilla/resource_pack"
+  expect_rc 0 "vanilla pig" "$MR" --quiet pose --pack "$VP" --entity minecraft:pig --json --frame 40 --set query.modified_move_speed=1
+  grep -q '"geometry":"geometry.pig' /tmp/pose.$$.out && ok || bad "vanilla pig geometry"
+  expect_rc 0 "vanilla sheep grazing" "$MR" --quiet pose --pack "$VP" --entity minecraft:sheep --set query.is_grazing=1 --frame 5 --json
+  grep -q '"state":"grazing"' /tmp/pose.$$.out && ok || bad "vanilla sheep grazing state"
+else
+  echo "(vanilla pack absent: vanilla checks skipped)"
+fi
+rm -f /tmp/pose.$$.out /tmp/pose.$$.err
+echo "cli.pose: $pass passed, $fail failed"
+[ "$fail" = 0 ]
