@@ -667,11 +667,14 @@ static int run_bench(cli_ctx *ctx, const char *cases_path, env *e, int runs) {
   /* compile: whole corpus per run, arena reset between runs */
   double *ct = calloc((size_t)runs, sizeof *ct);
   mol_program **progs = calloc((size_t)n, sizeof *progs);
+  enum { COMPILE_REPS = 5 }; /* corpus compiles per run: a run of a few ms is too noisy */
   for (int r = 0; r < runs; r++) {
-    mr_arena_reset(&arena);
     double t0 = now_s();
-    for (int i = 0; i < n; i++) progs[i] = mol_compile(ev.syms, &arena, cases[i].expr, cases[i].len, NULL, &d);
-    ct[r] = now_s() - t0;
+    for (int rep = 0; rep < COMPILE_REPS; rep++) {
+      mr_arena_reset(&arena);
+      for (int i = 0; i < n; i++) progs[i] = mol_compile(ev.syms, &arena, cases[i].expr, cases[i].len, NULL, &d);
+    }
+    ct[r] = (now_s() - t0) / COMPILE_REPS;
   }
   /* evaluate: every program once per pass, many passes per run */
   case_state cs = {0};
@@ -685,18 +688,25 @@ static int run_bench(cli_ctx *ctx, const char *cases_path, env *e, int runs) {
     resolve_query(&ev, q);
     cs.queries[q] = bench_query;
   }
+  /* Chunks of BENCH_CHUNK expressions, each evaluated `passes` times in turn: the same
+   * schedule scripts/bench-molang gives the JS implementations (molangjs keeps only ~400
+   * parsed expressions in its cache). */
+  enum { BENCH_CHUNK = 390 };
   int passes = 200;
   double *et = calloc((size_t)runs, sizeof *et);
   volatile float sink = 0.0f;
   for (int r = 0; r < runs; r++) {
     double t0 = now_s();
-    for (int pass = 0; pass < passes; pass++)
-      for (int i = 0; i < n; i++) {
-        if (!progs[i]) continue;
-        cs.ctx.arrays = cases[i].arrays;
-        cs.ctx.n_arrays = cases[i].narrays;
-        sink += mol_eval(progs[i], &cs.ctx).num;
-      }
+    for (int c0 = 0; c0 < n; c0 += BENCH_CHUNK) {
+      int c1 = c0 + BENCH_CHUNK < n ? c0 + BENCH_CHUNK : n;
+      for (int pass = 0; pass < passes; pass++)
+        for (int i = c0; i < c1; i++) {
+          if (!progs[i]) continue;
+          cs.ctx.arrays = cases[i].arrays;
+          cs.ctx.n_arrays = cases[i].narrays;
+          sink += mol_eval(progs[i], &cs.ctx).num;
+        }
+    }
     et[r] = now_s() - t0;
   }
   (void)sink;

@@ -27,6 +27,7 @@ typedef enum mol_op {
   OP_LOADC, OP_LOADC_G,   /* context A */
   OP_STOREV,     /* variable A = top (top stays) */
   OP_STORET, OP_STOREC,
+  OP_STOREV_POP, OP_STORET_POP, OP_STOREC_POP,  /* a store whose value is dropped (statements) */
   OP_COPYV,      /* copy the members of pair A (symtab) — top unchanged */
   OP_COPYT,      /* copy the members of temp pair A (program) */
   OP_QUERY,      /* A = query id; extra word: nargs | member string index << 8 (0xffffff = none) */
@@ -36,6 +37,8 @@ typedef enum mol_op {
   OP_NEG, OP_NOT,
   OP_ADD, OP_SUB, OP_MUL, OP_DIV,
   OP_LT, OP_LE, OP_GT, OP_GE, OP_EQ, OP_NE,
+  OP_ADDK, OP_SUBK, OP_MULK, OP_DIVK,   /* top = top op k[A]: a constant right operand */
+  OP_LTK, OP_LEK, OP_GTK, OP_GEK,
   OP_BOOL,       /* top = truthy(top) ? 1 : 0 */
   OP_JMP,        /* pc += A */
   OP_JMPF,       /* pop; if false pc += A */

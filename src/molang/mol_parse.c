@@ -27,6 +27,7 @@ typedef struct expdesc {
   uint32_t extra;    /* OP_QUERY's second word */
   int nargs;         /* OP_QUERY: arguments already on the stack */
   bool name;         /* a plain variable/temp/context name (assignable) */
+  bool stored;       /* E_CODE whose last instruction is the store of an assignment */
   size_t pos;        /* where it starts, for messages */
 } expdesc;
 
@@ -644,6 +645,7 @@ static void assignment(mol_parser *P, expdesc *e) {
   P->fs.side_effects = true;
   size_t pos = e->pos;
   init_exp(e, E_CODE, pos);
+  e->stored = true;
 }
 
 /* ternary -> cond '?' expr [ ':' subexpr(right priority of ?:) ] */
@@ -773,8 +775,13 @@ static void subexpr(mol_parser *P, expdesc *e, int limit) {
         continue;
       }
     }
-    discharge(P, &r, false);
-    emit(P, code, 0, -1);
+    if (r.k == E_NUM && code <= OP_GE && !(lconst && l.k == E_STR)) {
+      /* a constant right operand travels in the instruction: no push, no jump can land here */
+      emit(P, (mol_op)(OP_ADDK + (code - OP_ADD)), numk(P, r.num), 0);
+    } else {
+      discharge(P, &r, false);
+      emit(P, code, 0, -1);
+    }
     init_exp(e, E_CODE, pos);
   }
 }
@@ -821,7 +828,13 @@ static bool statement(mol_parser *P, expdesc *e) {
 }
 
 static void drop(mol_parser *P, expdesc *e) {
-  if (e->k == E_CODE) emit(P, OP_POP, 1, -1);
+  mol_op last = P->fs.ncode ? MOL_OP(P->fs.code[P->fs.ncode - 1]) : OP_N_OPS;
+  if (e->k == E_CODE && e->stored && last >= OP_STOREV && last <= OP_STOREC) {
+    /* `v.x = …;` : the store is the last instruction of the statement and no jump lands after it */
+    uint32_t *ins = &P->fs.code[P->fs.ncode - 1];
+    *ins = MOL_INS(OP_STOREV_POP + (last - OP_STOREV), MOL_ARG(*ins));
+    P->fs.sp--;
+  } else if (e->k == E_CODE) emit(P, OP_POP, 1, -1);
   else if (e->k == E_LOAD && e->nargs > 0) { /* a query call's arguments are on the stack */
     discharge(P, e, false);
     emit(P, OP_POP, 1, -1);

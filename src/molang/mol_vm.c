@@ -141,6 +141,25 @@ mol_value mol_eval(const mol_program *p, mol_ctx *c) {
           if (c->on_write) c->on_write(c->user, MOL_SPACE_CONTEXT, a, *top);
         }
         break;
+      case OP_STOREV_POP:
+        if (a < nvars) {
+          vars[a] = *top;
+          if (c->on_write) c->on_write(c->user, MOL_SPACE_VARIABLE, a, *top);
+        }
+        --top;
+        break;
+      case OP_STORET_POP:
+        temps[a] = *top;
+        if (c->on_write) c->on_write(c->user, MOL_SPACE_TEMP, a, *top);
+        --top;
+        break;
+      case OP_STOREC_POP:
+        if (c->context && a < c->context->count) {
+          c->context->slots[a] = *top;
+          if (c->on_write) c->on_write(c->user, MOL_SPACE_CONTEXT, a, *top);
+        }
+        --top;
+        break;
       case OP_COPYV: {
         const mol_copy_pair *pr = c->syms ? molS_pair(c->syms, a) : NULL;
         if (pr && vars) copy_members(vars, nvars, pr, c, MOL_SPACE_VARIABLE);
@@ -199,6 +218,27 @@ mol_value mol_eval(const mol_program *p, mol_ctx *c) {
       ARITH(OP_GT, (float)(x > y))
       ARITH(OP_GE, (float)(x >= y))
 #undef ARITH
+#define ARITHK(OPC, EXPR)                                             \
+  case OPC: {                                                         \
+    float x = num_of(top, c), y = k[a];                               \
+    top->kind = MOL_NUM, top->num = (EXPR);                           \
+    break;                                                            \
+  }
+      ARITHK(OP_ADDK, x + y)
+      ARITHK(OP_SUBK, x - y)
+      ARITHK(OP_MULK, x * y)
+      ARITHK(OP_LTK, (float)(x < y))
+      ARITHK(OP_LEK, (float)(x <= y))
+      ARITHK(OP_GTK, (float)(x > y))
+      ARITHK(OP_GEK, (float)(x >= y))
+#undef ARITHK
+      case OP_DIVK: {
+        float x = num_of(top, c), y = k[a];
+        top->kind = MOL_NUM;
+        if (y == 0.0f) c->stats.div_by_zero++, top->num = 0.0f;
+        else top->num = x / y;
+        break;
+      }
       case OP_DIV: {
         float x = num_of(top - 1, c), y = num_of(top, c);
         --top;
