@@ -135,6 +135,10 @@ struct anim_instance {
   int max_bones;
   float *mats;                    /* 16 × max bones */
 
+  /* appearance: last matching material / visibility rule per bone, per (render controller,
+   * geometry slot) — static, so matched once (2 × n_bones ints, NULL until first use) */
+  int **rule_cache;
+
   /* warnings */
   mr_diags *diags;
   uint64_t *seen;                 /* dedupe keys (open addressing, 0 = empty) */

@@ -2,6 +2,7 @@
  * slots, material and part_visibility per bone (last match wins), colours with `this`,
  * uv_anim and lighting flags; the §9 material classes; posed bounds of a frame. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
@@ -188,10 +189,40 @@ static void layer_defaults(anim_layer *L) {
 }
 
 /* Materials and visibility per bone from the rules (last match wins, §6). */
+/* The last matching rule per bone (−1: none) for materials [0, n) and visibility [n, 2n). */
+static const int *bone_rules(anim_instance *I, int rc_index, const scn_render_controller *rc, const geo_model *g,
+                             int *scratch) {
+  int slot = geo_slot(I->entity, g);
+  int **cell = NULL;
+  if (rc_index >= 0 && slot >= 0 && I->rule_cache) cell = &I->rule_cache[rc_index * I->n_geos + slot];
+  if (cell && *cell) return *cell;
+  int *out = cell ? malloc(sizeof(int) * (size_t)(2 * g->n_bones + 1)) : scratch;
+  if (!out) out = scratch;
+  int nm = rc ? rc->n_materials : 0, nv = rc ? rc->n_part_visibility : 0;
+  for (int i = 0; i < g->n_bones; i++) {
+    int m = -1, v = -1;
+    for (int r = 0; r < nm && r < 64; r++)
+      if (scn_pattern_match(rc->materials[r].pattern, g->bones[i].name)) m = r;
+    for (int r = 0; r < nv && r < 64; r++)
+      if (scn_pattern_match(rc->part_visibility[r].pattern, g->bones[i].name)) v = r;
+    out[i] = m;
+    out[g->n_bones + i] = v;
+  }
+  if (cell && out != scratch) *cell = out;
+  return out;
+}
+
 static void layer_bones_rules(anim_instance *I, mr_arena *arena, anim_layer *L, const scn_render_controller *rc,
-                              int mat_cap) {
+                              int mat_cap, int rc_index) {
   const geo_model *g = L->geometry;
   const scn_entity *E = I->entity;
+  int *scratch = NULL;
+  const int *rules = NULL;
+  if (rc) {
+    scratch = MR_ARENA_NEW(arena, int, 2 * g->n_bones + 1);
+    if (!scratch) return;
+    rules = bone_rules(I, rc_index, rc, g, scratch);
+  }
   int nm = rc ? rc->n_materials : 0, nv = rc ? rc->n_part_visibility : 0;
   int rule_mat[64];
   for (int r = 0; r < nm && r < 64; r++) {
@@ -213,16 +244,12 @@ static void layer_bones_rules(anim_instance *I, mr_arena *arena, anim_layer *L, 
   }
   for (int i = 0; i < g->n_bones; i++) {
     const geo_bone *gb = &g->bones[i];
-    int m = -1;
-    for (int r = 0; r < nm && r < 64; r++)
-      if (rule_mat[r] >= 0 && scn_pattern_match(rc->materials[r].pattern, gb->name)) m = rule_mat[r];
+    int m = rules && rules[i] >= 0 ? rule_mat[rules[i]] : -1;
     if (m < 0) {
       if (fallback < 0) fallback = material_index(arena, L, mat_cap, entity_default_material(E));
       m = fallback;
     }
-    bool vis = true;
-    for (int r = 0; r < nv && r < 64; r++)
-      if (scn_pattern_match(rc->part_visibility[r].pattern, gb->name)) vis = rule_vis[r] != 0.0f;
+    bool vis = rules && rules[g->n_bones + i] >= 0 ? rule_vis[rules[g->n_bones + i]] != 0.0f : true;
     L->bones[i].material = m;
     L->bones[i].visible = vis && !gb->never_render;
   }
@@ -249,7 +276,7 @@ bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const f
     L->materials = MR_ARENA_NEW(arena, anim_material, 1);
     if (!L->materials || !layer_pose(I, arena, L, ms, &posed_slot)) return false;
     memcpy(L->model_scale, ms, sizeof L->model_scale);
-    layer_bones_rules(I, arena, L, NULL, 1);
+    layer_bones_rules(I, arena, L, NULL, 1, -1);
     out->n_layers = 1;
     return true;
   }
@@ -289,7 +316,7 @@ bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const f
       I->mctx.n_arrays = 0;
       return false;
     }
-    layer_bones_rules(I, arena, L, rc, mat_cap);
+    layer_bones_rules(I, arena, L, rc, mat_cap, r);
     rgba_eval(I, &rc->color, L->color);
     float ov[4] = {0, 0, 0, 0};
     if (hurt) {

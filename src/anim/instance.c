@@ -407,6 +407,8 @@ anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms,
       if (rc->textures[i] && mol_program_has_side_effects(rc->textures[i])) I->rc_side_effects = true;
   }
 
+  I->rule_cache = calloc((size_t)(entity->n_render_controllers * I->n_geos + 1), sizeof *I->rule_cache);
+  if (!I->rule_cache) goto oom;
   mol_vars_init(&I->vars, I->syms);
   mol_ctx_init(&I->mctx, I->syms);
   I->mctx.vars = &I->vars;
@@ -457,6 +459,9 @@ void anim_instance_destroy(anim_instance *I) {
   free(I->acc_stack);
   free(I->mats);
   free(I->vars_scratch);
+  if (I->rule_cache)
+    for (int i = 0; i < I->entity->n_render_controllers * I->n_geos; i++) free(I->rule_cache[i]);
+  free(I->rule_cache);
   free(I->seen);
   free(I);
 }

@@ -195,6 +195,33 @@ int main(void) {
     CHECK_INT(r.fr.n_controllers, 2);
     fx_run_end(&r);
   }
+  /* on_exit runs before the switch; timeline statements fire when playback passes their time,
+   * once per loop */
+  {
+    scn_controller *c;
+    scn_animation *tl = const_anim("animation.tl", 0, "(variable.hit ?? 0) * 10 + (variable.exits ?? 0) * 1000",
+                                   SCN_LOOP_REPEAT, 1.0f);
+    scn_timeline_entry *te = MR_ARENA_NEW(&F.arena, scn_timeline_entry, 1);
+    te->time = 0.5f;
+    te->stmts = MR_ARENA_NEW(&F.arena, const mol_program *, 1);
+    te->stmts[0] = fx_prog(&F, "variable.hit = (variable.hit ?? 0) + 1;");
+    te->n_stmts = 1;
+    tl->timeline = te;
+    tl->n_timeline = 1;
+    scn_entity *e = two_states("1", const_anim("animation.a", 0, "0", SCN_LOOP_REPEAT, 0), tl, &c);
+    const mol_program **ox = MR_ARENA_NEW(&F.arena, const mol_program *, 1);
+    ox[0] = fx_prog(&F, "variable.exits = (variable.exits ?? 0) + 1;");
+    c->states[0].on_exit = ox;
+    c->states[0].n_on_exit = 1;
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 5, 0, &F)->local_rotation[0], 1000.0, 1e-3);
+    CHECK_NEAR(fx_frame_bone(&r, 10, 0, &F)->local_rotation[0], 1010.0, 1e-3);
+    CHECK_NEAR(fx_frame_bone(&r, 29, 0, &F)->local_rotation[0], 1010.0, 1e-3);
+    CHECK_NEAR(fx_frame_bone(&r, 30, 0, &F)->local_rotation[0], 1020.0, 1e-3);
+    CHECK_NEAR(fx_frame_bone(&r, 10, 0, &F)->local_rotation[0], 1010.0, 1e-3); /* backwards: same */
+    fx_run_end(&r);
+  }
   CHECK_INT(F.diags.n_errors, 0);
   fx_fini(&F);
   return check_summary("anim.controller");

@@ -137,6 +137,102 @@ int main(void) {
     CHECK_NEAR(BONE(&r, 3800, "body")->local_rotation[0], 10.0, 1e-5);
     run_end(&r);
   }
+  /* render controller appearance (§6): array index (4 mod 3 = 1), last-match materials with
+   * case-insensitive wildcards, part_visibility, colours with `this`, hurt overlay, uv_anim,
+   * lighting flags, a conditional second layer, the geometry choice and model scale */
+  scn_override look4[3] = {{"query.variant", 4.0f, NULL}, {"query.hurt_time", 1.0f, NULL}, {"query.is_powered", 1.0f, NULL}};
+  if (run_begin(&r, "test:lantern", look4, 3)) {
+    bone(&r, 10, "body");
+    CHECK_INT(r.fr.n_layers, 2);
+    const anim_layer *L = &r.fr.layers[0];
+    CHECK_STR(L->geometry->identifier, "geometry.test_quad");
+    CHECK(L->n_textures == 1 && L->textures[0] && strcmp(L->textures[0]->ref, "textures/entity/test_quad_b") == 0);
+    const char *want[6] = {"entity_alphatest", "entity_alphatest", "entity_emissive_alpha", "entity_emissive_alpha",
+                           "entity_emissive_alpha", "entity_alphatest"};
+    const char *bones[6] = {"body", "head", "leg0", "leg1", "leg2", "leg3"};
+    for (int i = 0; i < 6; i++) {
+      int b = geo_model_find_bone(L->geometry, bones[i]);
+      CHECK_MSG(b >= 0 && strcmp(L->materials[L->bones[b].material].name, want[i]) == 0, "material of %s", bones[i]);
+      CHECK_MSG(b >= 0 && L->bones[b].visible == (i != 1), "visibility of %s", bones[i]);
+    }
+    int leg = geo_model_find_bone(L->geometry, "leg0");
+    CHECK_INT(L->materials[L->bones[leg].material].kind, ANIM_MAT_EMISSIVE_ALPHA);
+    CHECK_NEAR(L->color[0], 0.5, 1e-6);
+    CHECK_NEAR(L->color[1], 1.0, 1e-6); /* `this` = default 1 */
+    CHECK_NEAR(L->overlay[0], 1.25, 1e-6); /* hurt colour 1, then this + 0.25 */
+    CHECK_NEAR(L->overlay[3], 0.5, 1e-6);
+    CHECK_NEAR(L->uv_offset[1], 0.5, 1e-5);
+    CHECK_NEAR(L->uv_scale[1], 0.5, 1e-6);
+    CHECK(L->ignore_lighting);
+    CHECK_NEAR(L->light_multiplier, 1.8, 1e-6);
+    const anim_layer *G2 = &r.fr.layers[1];
+    CHECK_STR(G2->materials[0].name, "charged_creeper");
+    CHECK_INT(G2->materials[0].kind, ANIM_MAT_ADDITIVE);
+    CHECK(G2->textures[0] && strcmp(G2->textures[0]->ref, "textures/entity/test_quad_c") == 0);
+    run_end(&r);
+  }
+  scn_override small[2] = {{"query.is_baby", 1.0f, NULL}, {"query.is_sheared", 1.0f, NULL}};
+  if (run_begin(&r, "test:lantern", small, 2)) {
+    const anim_bone *b = BONE(&r, 0, "body");
+    CHECK_INT(r.fr.n_layers, 1);
+    CHECK_STR(r.fr.layers[0].geometry->identifier, "geometry.test_small");
+    CHECK_NEAR(r.fr.layers[0].model_scale[1], 0.5, 1e-6);
+    CHECK_NEAR(b->world[5], 0.5, 1e-6);
+    CHECK(r.fr.layers[0].textures[0] && strcmp(r.fr.layers[0].textures[0]->ref, "textures/entity/test_quad") == 0);
+    /* the locator "top" (0,6,0) under the half model scale: 3 model units up */
+    CHECK_INT(r.fr.layers[0].n_locators, 1);
+    if (r.fr.layers[0].n_locators == 1) CHECK_NEAR(r.fr.layers[0].locators[0].world[13], 3.0, 1e-5);
+    run_end(&r);
+  }
+  /* posed bounds of the rest pose: raw x −5..5, y 0..23, z −14..9 → world (x, y, −z)/16 */
+  {
+    static scn_scene_entity pl;
+    memset(&pl, 0, sizeof pl);
+    pl.identifier = "test:pig";
+    pl.rest_pose = true;
+    anim_options o = {&pl, 20.0f};
+    anim_instance *in = anim_instance_create(P, scn_pack_entity(P, "test:pig"), &o, &D);
+    mr_arena a;
+    mr_arena_init(&a, 0);
+    anim_frame fr;
+    float mn[3], mx[3];
+    CHECK(in && anim_instance_frame(in, 5, &a, &fr, &D));
+    CHECK(anim_frame_bounds(&fr, mn, mx));
+    CHECK_NEAR(mn[0], -0.3125, 1e-5);
+    CHECK_NEAR(mx[0], 0.3125, 1e-5);
+    CHECK_NEAR(mn[1], 0.0, 1e-5);
+    CHECK_NEAR(mx[1], 23.0 / 16, 1e-5);
+    CHECK_NEAR(mn[2], -9.0 / 16, 1e-5);
+    CHECK_NEAR(mx[2], 14.0 / 16, 1e-5);
+    CHECK_NEAR(fr.layers[0].bones[0].local_rotation[0], 0.0, 1e-6); /* no setup in the rest pose */
+    anim_instance_destroy(in);
+    mr_arena_fini(&a);
+  }
+  /* posing on purpose: the scene's animation list with its own start, speed and weight */
+  {
+    static scn_scene_entity pl;
+    static scn_anim_override ov[1];
+    memset(&pl, 0, sizeof pl);
+    pl.identifier = "test:sheep";
+    ov[0].name = "grazing";
+    ov[0].start = 1.0f, ov[0].speed = 0.5f, ov[0].weight = 0.5f;
+    pl.animations = ov;
+    pl.n_animations = 1;
+    anim_options o = {&pl, 20.0f};
+    anim_instance *in = anim_instance_create(P, scn_pack_entity(P, "test:sheep"), &o, &D);
+    mr_arena a;
+    mr_arena_init(&a, 0);
+    anim_frame fr;
+    CHECK(in && anim_instance_frame(in, 10, &a, &fr, &D));
+    int h = geo_model_find_bone(fr.layers[0].geometry, "head");
+    CHECK_NEAR(fr.layers[0].bones[h].local_rotation[0], 0.0, 1e-6); /* before its start */
+    CHECK_INT(fr.n_controllers, 0);                                 /* the controller is replaced */
+    mr_arena_reset(&a);
+    CHECK(anim_instance_frame(in, 40, &a, &fr, &D)); /* t = 2: anim_time (2 − 1)·0.5 = 0.5 → 60 × 0.5 */
+    CHECK_NEAR(fr.layers[0].bones[h].local_rotation[0], 30.0, 1e-4);
+    anim_instance_destroy(in);
+    mr_arena_fini(&a);
+  }
   for (int i = 0; i < D.count; i++)
     if (D.items[i].level >= MR_WARNING) fprintf(stderr, "diag: %s\n", D.items[i].message);
   CHECK_INT(D.n_errors, 0);
