@@ -77,6 +77,7 @@ typedef struct rt_camera {
   float fov_deg;             /* vertical, perspective */
   float ortho_height;        /* blocks, orthographic */
   float light_rot_deg;       /* turntable: lights turn with the camera (object spins under fixed lights) */
+  float tan_half_;           /* derived by the renderer */
 } rt_camera;
 
 /* Places the camera for `frame`: turntable orbit (azimuth advances 360°/turntable_frames per

@@ -80,7 +80,7 @@ void rt_camera_ray(const rt_camera *c, int w, int h, float sx, float sy, v3 *o, 
     *o = v3_add(E, v3_add(v3_scale(R, x * hh * aspect), v3_scale(U, y * hh)));
     *d = F;
   } else {
-    float t = tanf(c->fov_deg * 0.5f * (RT_PI / 180.0f));
+    float t = c->tan_half_ > 0 ? c->tan_half_ : tanf(c->fov_deg * 0.5f * (RT_PI / 180.0f));
     *o = E;
     *d = v3_norm(v3_add(F, v3_add(v3_scale(R, x * t * aspect), v3_scale(U, y * t))));
   }

@@ -104,6 +104,7 @@ typedef struct rt_light {
   scn_light_kind kind;
   v3 radiance;               /* colour · intensity (sun: radiance in the cone) */
   v3 dir;                    /* sun: towards the light */
+  v3 dir_frame;              /* sun: dir turned by the camera's light rotation (set per render) */
   float cos_max;             /* sun cone */
   v3 p, u, v, n;             /* rect: corner, edges, normal */
   float area;

@@ -93,7 +93,7 @@ static bool light_sample(const rt_renderer *r, const rt_camera *cam, int li, v3 
   }
   if (L->kind == SCN_LIGHT_SUN) {
     float ct = 1.0f - u[0] * (1.0f - L->cos_max), st = sqrtf(fmaxf(0, 1 - ct * ct)), ph = 2 * RT_PI * u[1];
-    v3 axis = rt_rot_y(L->dir, cam->light_rot_deg), t, b;
+    v3 axis = L->dir_frame, t, b;
     v3_basis(axis, &t, &b);
     *wi = v3_add(v3_add(v3_scale(t, st * cosf(ph)), v3_scale(b, st * sinf(ph))), v3_scale(axis, ct));
     *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
@@ -125,7 +125,7 @@ static v3 escaped(const rt_renderer *r, const rt_camera *cam, v3 d, float bsdf_p
       float w = bsdf_pdf > 0 ? mis(bsdf_pdf, sel * rt_env_pdf(&l->env, d, cam->light_rot_deg)) : 1.0f;
       L = v3_add(L, v3_scale(e, w));
     } else if (l->kind == SCN_LIGHT_SUN) {
-      v3 axis = rt_rot_y(l->dir, cam->light_rot_deg);
+      v3 axis = l->dir_frame;
       if (v3_dot(d, axis) >= l->cos_max) {
         float pl = sel / (2.0f * RT_PI * (1.0f - l->cos_max));
         float w = bsdf_pdf > 0 ? mis(bsdf_pdf, pl) : 1.0f;
@@ -470,10 +470,15 @@ static double now_s(void) {
   return (double)t.tv_sec + t.tv_nsec * 1e-9;
 }
 
-static bool run_job(rt_renderer *r, const rt_camera *cam, rt_film *film, bool bare, rt_thread_stats *sum,
+static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool bare, rt_thread_stats *sum,
                     double *secs) {
   rt_job J;
   memset(&J, 0, sizeof J);
+  rt_camera cam_copy = *cam_in;
+  cam_copy.tan_half_ = tanf(cam_copy.fov_deg * 0.5f * (RT_PI / 180.0f));
+  const rt_camera *cam = &cam_copy;
+  /* the lights of this frame, turned with a turntable camera (once, not per ray) */
+  for (int i = 0; i < r->n_lights; i++) r->lights[i].dir_frame = rt_rot_y(r->lights[i].dir, cam->light_rot_deg);
   J.r = r, J.cam = cam, J.film = film, J.bare = bare;
   J.tiles_x = (r->o.width + TILE - 1) / TILE;
   J.tiles_y = (r->o.height + TILE - 1) / TILE;

@@ -2,6 +2,7 @@
  * "Practical Hash-based Owen Scrambling") in independent 2D pairs, seeded by
  * (seed, frame, pixel) and indexed by sample number, so no value depends on threads or tiles. */
 #include "rt_internal.h"
+#include "rt_sobol_table.h"
 
 uint32_t rt_hash(uint32_t x) {
   /* lowbias32 (Chris Wellons): a good 32-bit integer hash */
@@ -18,11 +19,10 @@ uint32_t rt_hash_combine(uint32_t seed, uint32_t v) {
 }
 
 static uint32_t reverse_bits(uint32_t x) {
-  x = ((x >> 1) & 0x55555555U) | ((x & 0x55555555U) << 1);
-  x = ((x >> 2) & 0x33333333U) | ((x & 0x33333333U) << 2);
+  x = __builtin_bswap32(x);
   x = ((x >> 4) & 0x0F0F0F0FU) | ((x & 0x0F0F0F0FU) << 4);
-  x = ((x >> 8) & 0x00FF00FFU) | ((x & 0x00FF00FFU) << 8);
-  return (x >> 16) | (x << 16);
+  x = ((x >> 2) & 0x33333333U) | ((x & 0x33333333U) << 2);
+  return ((x >> 1) & 0x55555555U) | ((x & 0x55555555U) << 1);
 }
 
 static uint32_t laine_karras(uint32_t x, uint32_t seed) {
@@ -34,18 +34,11 @@ static uint32_t laine_karras(uint32_t x, uint32_t seed) {
   return x;
 }
 
-static uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
-  return reverse_bits(laine_karras(reverse_bits(x), seed));
-}
-
-/* Sobol dimension 1 (polynomial x+1): v_k = v_{k-1} ^ (v_{k-1} >> 1). */
-static uint32_t sobol_dim1(uint32_t index) {
-  uint32_t r = 0, v = 0x80000000U;
-  for (; index; index >>= 1) {
-    if (index & 1) r ^= v;
-    v ^= v >> 1;
-  }
-  return r;
+/* Sobol dimension 1 (polynomial x+1: v_k = v_{k-1} ^ (v_{k-1} >> 1)), bit-reversed, so the
+ * scramble below needs one reversal less: rev(sobol1(i)) = XOR of rev(v_k) over set bits. */
+static uint32_t sobol_dim1_rev(uint32_t i) {
+  return rt_sobol1_rev_table[0][i & 255] ^ rt_sobol1_rev_table[1][(i >> 8) & 255] ^
+         rt_sobol1_rev_table[2][(i >> 16) & 255] ^ rt_sobol1_rev_table[3][i >> 24];
 }
 
 void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, uint32_t index) {
@@ -60,9 +53,11 @@ void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, u
 
 void rt_sampler_2d(rt_sampler *s, float out[2]) {
   uint32_t seed = rt_hash_combine(s->pixel_seed, s->dim++);
-  uint32_t i = nested_uniform_scramble(s->index, rt_hash_combine(seed, 0x1u));
-  uint32_t x = nested_uniform_scramble(reverse_bits(i), rt_hash_combine(seed, 0x2u));
-  uint32_t y = nested_uniform_scramble(sobol_dim1(i), rt_hash_combine(seed, 0x3u));
+  /* shuffled index i = NUS(index); x = NUS(rev(i)) = rev(LK(i)); y = NUS(sobol1(i)) =
+   * rev(LK(rev(sobol1(i)))) — same values as the textbook form, fewer reversals */
+  uint32_t i = reverse_bits(laine_karras(reverse_bits(s->index), rt_hash_combine(seed, 0x1u)));
+  uint32_t x = reverse_bits(laine_karras(i, rt_hash_combine(seed, 0x2u)));
+  uint32_t y = reverse_bits(laine_karras(sobol_dim1_rev(i), rt_hash_combine(seed, 0x3u)));
   /* 24 bits so the float is exactly representable and < 1 */
   out[0] = (float)(x >> 8) * (1.0f / 16777216.0f);
   out[1] = (float)(y >> 8) * (1.0f / 16777216.0f);

@@ -1,0 +1,140 @@
+/* bench_render — the figures of scripts/bench-render (not a ctest: timings belong to
+ * benchmarks): (a) bare Embree rays/s through the renderer's own BVH with the same ray mix,
+ * (b) the path tracer's rays/s and b/a, (c) per-frame rebuild share for one mob at 1920×1080
+ * 16 spp and for a 1000-mob crowd. Mobs are built by hand (rt_fixture.h): 40 boxes each.
+ * usage: bench_render THREADS [out.obj]  (out.obj: also export the single-mob frame) */
+#include <stdio.h>
+#include <time.h>
+
+#include "rt_fixture.h"
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+/* A 40-box quadruped-ish mob: body, head, snout, ears, 4 legs × 3 segments, tail, spikes. */
+static void build_mob(fx_mob *m) {
+  fx_init(m, 64, 64);
+  fx_coord_texture(&m->tex[0], 64, 64, 0.4f);
+  for (int i = 0; i < 64 * 64; i += 13) m->tex[0].image.rgba[i * 4 + 3] = 0; /* some holes */
+  fx_bone(m, "body", 0, 10, 0);
+  fx_box(m, -5, 8, -8, 10, 8, 16, 0, 0, false);
+  fx_bone(m, "head", 0, 14, -8);
+  fx_box(m, -4, 12, -15, 8, 8, 7, 0, 24, false);
+  fx_box(m, -2, 12, -17, 4, 3, 2, 30, 24, false);
+  fx_box(m, -4, 20, -12, 2, 3, 1, 40, 0, false);
+  fx_box(m, 2, 20, -12, 2, 3, 1, 40, 0, true);
+  for (int leg = 0; leg < 4; leg++) {
+    float x = leg & 1 ? 1.5f : -4.5f, z = leg & 2 ? 4.0f : -7.0f;
+    fx_bone(m, "leg", x + 1.5f, 8, z + 1.5f);
+    for (int s = 0; s < 3; s++) fx_box(m, x, 8 - 2.7f * (s + 1), z, 3, 2.7f, 3, 0, 48, leg & 1);
+  }
+  fx_bone(m, "tail", 0, 14, 8);
+  for (int s = 0; s < 4; s++) fx_box(m, -1, 13 - s, 8 + 2 * s, 2, 2, 2, 48, 48, false);
+  fx_bone(m, "spikes", 0, 16, 0);
+  for (int s = 0; s < 19; s++) fx_box(m, -0.5f + (s % 3 - 1) * 3, 16, -7 + s * 0.75f, 1, 1 + (s % 4), 0.7f, 56, 0, false);
+  fx_frame(m, 1);
+  m->mats[0].kind = ANIM_MAT_ALPHATEST;
+}
+
+static void pose(fx_mob *m, int frame) {
+  for (int b = 3; b <= 6; b++) fx_bone_rot_x(m, b, 25.0f * sinf(frame * 0.4f + b));
+  fx_bone_rot_x(m, 1, 5.0f * sinf(frame * 0.3f));
+}
+
+int main(int argc, char **argv) {
+  int threads = argc > 1 ? atoi(argv[1]) : 2;
+  bool quick = argc > 3 && strcmp(argv[3], "quick") == 0; /* for profiling: 480×270, no crowd */
+  mr_diags d;
+  mr_diags_init(&d);
+  fx_mob *m = calloc(1, sizeof *m);
+  build_mob(m);
+  int boxes = m->model.n_cubes;
+  rt_options o;
+  rt_options_defaults(&o);
+  o.width = quick ? 480 : 1920, o.height = quick ? 270 : 1080, o.spp = 16, o.threads = threads;
+  rt_renderer *r = rt_renderer_create(&o, NULL, 0, &d);
+  if (!r) return 1;
+  rt_film film;
+  rt_film_init(&film, o.width, o.height, 0);
+  const anim_frame *fr = &m->frame;
+  scn_camera cd;
+  memset(&cd, 0, sizeof cd);
+  cd.auto_frame = true, cd.margin = 0.08f, cd.fov_deg = 30, cd.elevation_deg = 20, cd.azimuth_deg = 35;
+  /* (c) single mob: rebuild every frame, 3 frames, report the mean share */
+  double build = 0, render = 0;
+  uint64_t rays = 0;
+  rt_camera cam;
+  for (int f = 0; f < 3; f++) {
+    pose(m, f);
+    rt_renderer_begin_frame(r, &fr, 1, f, &d);
+    float lo[3], hi[3];
+    rt_renderer_bounds(r, lo, hi);
+    rt_camera_setup(&cd, f, lo, hi, 16.0f / 9.0f, &cam);
+    rt_renderer_render(r, &cam, &film, &d);
+    const rt_stats *s = rt_renderer_stats(r);
+    build += s->build_seconds, render += s->render_seconds;
+    rays += s->camera_rays + s->bounce_rays + s->shadow_rays;
+  }
+  double pt_rate = rays / render;
+  if (argc > 2) rt_renderer_export_obj(r, argv[2], &d);
+  /* (a) bare Embree with the same BVH, camera and ray mix */
+  double bare = rt_renderer_bench_bare(r, &cam, &d);
+  printf("mob: %d boxes, %d quads\n", boxes, rt_renderer_stats(r)->n_quads);
+  printf("single_1080p_16spp: build_ms=%.3f render_s=%.3f share_pct=%.4f\n", build / 3 * 1e3, render / 3,
+         100.0 * build / (build + render));
+  printf("rays: path_tracer=%.3f Mrays/s bare_embree=%.3f Mrays/s ratio=%.3f (rays per frame %.1f M)\n",
+         pt_rate * 1e-6, bare * 1e-6, bare > 0 ? pt_rate / bare : 0, rays / 3.0 * 1e-6);
+  rt_renderer_destroy(r);
+  rt_film_fini(&film);
+
+  if (quick) return 0;
+  /* (c) crowd: 1000 mobs on a 40 × 25 grid, each posed differently, refit vs rebuild */
+  int n = 1000;
+  fx_mob *crowd = calloc((size_t)n, sizeof *crowd);
+  const anim_frame **cf = calloc((size_t)n, sizeof *cf);
+  for (int i = 0; i < n; i++) {
+    build_mob(&crowd[i]);
+    fx_place(&crowd[i], (i % 40) * 1.6f - 32, 0, (i / 40) * 1.8f - 22, (float)(i * 37 % 360));
+    cf[i] = &crowd[i].frame;
+  }
+  for (int pass = 0; pass < 2; pass++) {
+    rt_options_defaults(&o);
+    o.width = 1920, o.height = 1080, o.spp = 4, o.threads = threads, o.refit = pass == 1;
+    r = rt_renderer_create(&o, NULL, 0, &d);
+    rt_film_init(&film, o.width, o.height, 0);
+    build = render = 0;
+    double first = 0;
+    for (int f = 0; f < 3; f++) {
+      for (int i = 0; i < n; i++) pose(&crowd[i], f + i);
+      rt_renderer_begin_frame(r, cf, n, f, &d);
+      float lo[3], hi[3];
+      rt_renderer_bounds(r, lo, hi);
+      rt_camera_setup(&cd, f, lo, hi, 16.0f / 9.0f, &cam);
+      double t0 = now_s();
+      rt_renderer_render(r, &cam, &film, &d);
+      (void)t0;
+      const rt_stats *s = rt_renderer_stats(r);
+      if (f == 0) first = s->build_seconds;
+      else build += s->build_seconds, render += s->render_seconds;
+    }
+    printf("crowd_1000_1080p_4spp_%s: first_build_ms=%.1f build_ms=%.1f render_s=%.3f share_pct=%.2f quads=%d\n",
+           pass ? "refit" : "rebuild", first * 1e3, build / 2 * 1e3, render / 2, 100.0 * build / (build + render),
+           rt_renderer_stats(r)->n_quads);
+    rt_renderer_destroy(r);
+    rt_film_fini(&film);
+  }
+  for (int i = 0; i < n; i++) fx_free(&crowd[i]);
+  free(crowd);
+  free(cf);
+  fx_free(m);
+  free(m);
+  if (d.n_errors) {
+    for (int i = 0; i < d.count; i++) fprintf(stderr, "error: %s\n", d.items[i].message);
+    return 1;
+  }
+  mr_diags_fini(&d);
+  return 0;
+}
