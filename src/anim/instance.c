@@ -150,6 +150,7 @@ static int node_new(anim_instance *I) {
 }
 
 static bool children_push(anim_instance *I, const int *ids, int n) {
+  if (n <= 0) return true;
   if (I->n_children + n > I->cap_children) {
     int nc = I->cap_children ? I->cap_children * 2 : 32;
     while (nc < I->n_children + n) nc *= 2;
@@ -331,8 +332,8 @@ static void sim_copy(anim_instance *I, anim_sim *dst, const anim_sim *src, bool 
   memcpy(dst->clips, src->clips, sizeof *dst->clips * (size_t)I->n_clips);
   memcpy(dst->ctrls, src->ctrls, sizeof *dst->ctrls * (size_t)I->n_ctrls);
   size_t vb = sizeof(mol_value) * (size_t)I->vars.count;
-  if (vars_from_live) memcpy(dst->vars, I->vars.slots, vb);
-  if (vars_to_live) memcpy(I->vars.slots, src->vars, vb);
+  if (vb && vars_from_live) memcpy(dst->vars, I->vars.slots, vb);
+  if (vb && vars_to_live) memcpy(I->vars.slots, src->vars, vb);
 }
 
 static bool checkpoint_save(anim_instance *I, int k) {
@@ -821,7 +822,7 @@ bool anim_instance_frame(anim_instance *I, int frame, mr_arena *frame_arena, ani
   if (frame < 0) frame = 0;
   simulate_to(I, frame);
   /* output passes must not change the simulated state */
-  bool restore = I->channel_side_effects || I->rc_side_effects;
+  bool restore = (I->channel_side_effects || I->rc_side_effects) && I->vars.count > 0;
   if (restore) memcpy(I->vars_scratch, I->vars.slots, sizeof(mol_value) * (size_t)I->vars.count);
   out->frame = frame;
   out->time = I->ev.life_time;
