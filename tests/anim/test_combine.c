@@ -113,6 +113,35 @@ int main(void) {
         named = true;
     CHECK_MSG(named, "non-finite warning names bone and expression");
   }
+  /* geometry rest-data queries (§8): bone_origin / get_default_bone_pivot / bone_rotation */
+  {
+    geo_model *g2 = fx_geo(&F, 2);
+    fx_bone(&F, g2, 0, "head", -1, 0, 24, 0);
+    fx_bone(&F, g2, 1, "Tail", 0, 1, 10, 7)->rotation[2] = 15.0f;
+    scn_entity *e = fx_entity(&F, "t:bq", g2);
+    scn_animation *a = fx_anim(&F, "animation.bq", SCN_LOOP_REPEAT, 0.0f, 1);
+    fx_key_expr(&F, fx_keys(&F, a, 0, "head", SCN_ROTATION, 1), 0.0f, "query.bone_origin('head').y",
+                "query.get_default_bone_pivot('tail', 2)", "query.bone_rotation('tail').z");
+    fx_animate(&F, e, fx_entity_anim(e, "bq", a, NULL), NULL);
+    anim_bone b = run0(e);
+    CHECK_NEAR(b.local_rotation[0], 24.0, 1e-5);
+    CHECK_NEAR(b.local_rotation[1], 7.0, 1e-5);
+    CHECK_NEAR(b.local_rotation[2], 15.0, 1e-5);
+  }
+  /* an unknown query reads 0 and is one warning per expression, not one per frame */
+  {
+    scn_entity *e = fx_entity(&F, "t:unk", g);
+    fx_animate(&F, e, fx_entity_anim(e, "u", const_anim("animation.u", "head", SCN_ROTATION, "query.no_such_thing + 3"), NULL), NULL);
+    int before = F.diags.n_warnings;
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    for (int f = 0; f <= 30; f++) CHECK_NEAR(fx_frame_bone(&r, f, 0, &F)->local_rotation[0], 3.0, 1e-6);
+    CHECK_INT(F.diags.n_warnings - before, 1);
+    CHECK_INT(anim_instance_diag_warnings(r.inst), 1);
+    CHECK(anim_instance_warning_events(r.inst) >= 31);
+    CHECK(strstr(F.diags.items[F.diags.count - 1].message, "query.no_such_thing") != NULL);
+    fx_run_end(&r);
+  }
   CHECK_INT(F.diags.n_errors, 0);
   fx_fini(&F);
   return check_summary("anim.combine");
