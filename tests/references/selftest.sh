@@ -30,17 +30,17 @@ case "${FAKE_MODE:-ok}" in
   crash) kill -SEGV $$ ;;
   exit1) echo "fake: something went wrong" >&2; exit 1 ;;
 esac
-v=0.5; [ "${FAKE_MODE:-ok}" = nudge ] && v=0.51    # 128 → 130 of 255: 0.0078, strict fails, loose passes
+img="$(dirname "$0")/ok.png"; [ "${FAKE_MODE:-ok}" = nudge ] && img="$(dirname "$0")/nudge.png"
 a="${frames%-*}" b="${frames#*-}"
 hashes="$(printf '%s' "$pat" | grep -o '#\+')"
-first=""
 for ((f = a; f <= b; f++)); do
   [ "${FAKE_MODE:-ok}" = missing ] && [ "$f" -eq "$b" ] && break
-  out="$(printf '%s%0*d%s' "${pat%%#*}" "${#hashes}" "$f" "${pat#*"$hashes"}")"
-  if [ -z "$first" ]; then oiiotool --pattern constant:color=$v,$v,$v,1 16x8 4 -d uint8 -o "$out"; first="$out"
-  else cp "$first" "$out"; fi
+  cp "$img" "$(printf '%s%0*d%s' "${pat%%#*}" "${#hashes}" "$f" "${pat#*"$hashes"}")"
 done
 EOF
+# the frames it copies: grey 0.5, and 0.51 (128 → 130 of 255 = 0.0078: strict fails, loose passes)
+oiiotool --pattern constant:color=0.5,0.5,0.5,1 16x8 4 -d uint8 -o "$T/ok.png" \
+  --pattern constant:color=0.51,0.51,0.51,1 16x8 4 -d uint8 -o "$T/nudge.png"
 export MR_REFERENCE_RENDER="bash $T/fake-render" MOBRENDER="$M" MR_REFERENCES_DIR="$refs"
 passed=0 failed=0
 ok() { passed=$((passed + 1)); }
@@ -85,7 +85,7 @@ has "did not write img.02.png"
 cp "$refs/loosecase/img.01.png" "$T/loose-before.png"
 FAKE_MODE=nudge expect 0 "update failing" -- "$U"
 has "strictcase: failing, re-rendering"
-has "changed    img.01.png  colour: mean"
+has "changed    img.01.png  colour: mean 0.00784 .* 128 px (100%) > 0"
 has "loosecase: passes, left alone"
 cmp -s "$refs/loosecase/img.01.png" "$T/loose-before.png" && ok || bad "passing case was rewritten"
 FAKE_MODE=nudge expect 0 "now passes" -- "$R" "$M" "$refs/strictcase" "$out/strictcase"
