@@ -34,6 +34,8 @@ typedef struct tex_rec {
   scn_texture t;  /* first member: a const scn_texture * points here */
   int pack;       /* pack the file was found in, -1 for none */
   bool loaded;
+  bool refused;   /* the path was refused (confinement): already an error */
+  scn_where where; /* the first reference, for the deferred "not found" warning */
 } tex_rec;
 
 struct scn_pack {
@@ -292,7 +294,9 @@ static const scn_texture *cb_texture(void *u, const char *ref, int pack, const s
   t->pack = -1;
   t->t.image = p->placeholder;
   t->t.placeholder = true;
+  t->where = *w;
   if (!safe_ref(ref)) {
+    t->refused = true;
     scn_diag_where(p->diags, MR_ERROR, SCN_E_PATH_ESCAPE, w,
                    "texture path \"%s\" leaves the pack (absolute, \"..\" or \"\\\"): refused, a placeholder is used", ref);
     scn_map_put(&p->texs, ref, t);
@@ -318,9 +322,7 @@ static const scn_texture *cb_texture(void *u, const char *ref, int pack, const s
         break;
       }
     }
-  if (t->pack < 0 && !escaped)
-    scn_diag_where(p->diags, MR_WARNING, SCN_W_MISSING_TEXTURE, w,
-                   "texture \"%s\" not found (tried .tga, .png, .jpg, .jpeg): a magenta/black placeholder is used", ref);
+  t->refused = escaped; /* "not found" is reported when an entity's textures are loaded */
   scn_map_put(&p->texs, ref, t);
   return &t->t;
 }
@@ -474,6 +476,17 @@ const geo_model *scn_pack_geometry_at(const scn_pack *p, int i) { return p ? geo
 int scn_pack_animation_count(const scn_pack *p) { return p ? p->anims.count : 0; }
 int scn_pack_controller_count(const scn_pack *p) { return p ? p->ctrls.count : 0; }
 int scn_pack_render_controller_count(const scn_pack *p) { return p ? p->rcs.count : 0; }
+const scn_animation *scn_pack_animation_at(const scn_pack *p, int i) {
+  return p && i >= 0 && i < p->anims.count ? ((slot *)p->anims.vals[i])->obj : NULL;
+}
+const scn_controller *scn_pack_controller_at(const scn_pack *p, int i) {
+  return p && i >= 0 && i < p->ctrls.count ? ((slot *)p->ctrls.vals[i])->obj : NULL;
+}
+const scn_render_controller *scn_pack_render_controller_at(const scn_pack *p, int i) {
+  return p && i >= 0 && i < p->rcs.count ? ((slot *)p->rcs.vals[i])->obj : NULL;
+}
+int scn_pack_dir_count(const scn_pack *p) { return p ? p->n_roots : 0; }
+const char *scn_pack_dir(const scn_pack *p, int i) { return p && i >= 0 && i < p->n_roots ? p->names[i] : NULL; }
 
 /* ---- texture pixels and texture sets -------------------------------------------------------- */
 
@@ -564,6 +577,10 @@ int scn_pack_load_textures(scn_pack *p, const scn_entity *e, mr_diags *diags) {
   int placeholders = 0;
   for (int i = 0; i < e->n_textures; i++) {
     tex_rec *t = (tex_rec *)(void *)e->textures[i].texture; /* the pack owns it; first member */
+    if (!t->loaded && !t->t.path && !t->refused)
+      scn_diag_where(diags, MR_WARNING, SCN_W_MISSING_TEXTURE, &t->where,
+                     "texture \"%s\" not found (tried .tga, .png, .jpg, .jpeg): a magenta/black placeholder is used",
+                     t->t.ref);
     if (!t->loaded && t->t.path) {
       t->loaded = true;
       size_t len = 0;

@@ -43,14 +43,23 @@ const scn_entity *scn_pack_entity_at(const scn_pack *p, int i);
 int scn_pack_geometry_count(const scn_pack *p);
 const geo_model *scn_pack_geometry_at(const scn_pack *p, int i);
 int scn_pack_animation_count(const scn_pack *p);
+const scn_animation *scn_pack_animation_at(const scn_pack *p, int i);
 int scn_pack_controller_count(const scn_pack *p);
+const scn_controller *scn_pack_controller_at(const scn_pack *p, int i);
 int scn_pack_render_controller_count(const scn_pack *p);
+const scn_render_controller *scn_pack_render_controller_at(const scn_pack *p, int i);
+/* The folders of the stack as given to scn_pack_open (those that could be opened), bottom first. */
+int scn_pack_dir_count(const scn_pack *p);
+const char *scn_pack_dir(const scn_pack *p, int i);
 
 /* Decodes the pixels of every texture the entity refers to (once; later calls are free).
- * Missing or broken files become placeholders with a warning. Returns the number of
- * placeholders. Not thread-safe with itself; call before rendering starts. */
+ * Missing or broken files become placeholders with a warning — pushed here, once per texture,
+ * not by scn_pack_open (so rendering one mob does not list every other mob's missing files).
+ * Returns the number of placeholders. Not thread-safe with itself; call before rendering. */
 int scn_pack_load_textures(scn_pack *p, const scn_entity *e, mr_diags *diags);
 
-/* Diagnostic codes of this module (3xxx) are listed in docs/diagnostics.md. */
+/* Diagnostic codes of this module (3xxx) are listed in docs/diagnostics.md (declared in
+ * json.h and scene_internal.h). Entities are enumerated sorted by identifier; client
+ * entities and attachables share the list (scn_entity.is_attachable tells them apart). */
 
 #endif

@@ -234,9 +234,7 @@ static void test_base(void) {
       CHECK_STR(g->json_path, "minecraft:client_entity.description.textures.escape");
     }
     CHECK(find_diag(&d, SCN_E_PATH_ESCAPE, "\"/etc/passwd\"") != NULL);
-    g = find_diag(&d, SCN_W_MISSING_TEXTURE, NULL);
-    CHECK(g && g->line == 10);
-    if (g) CHECK_STR(g->message, "texture \"textures/nothere\" not found (tried .tga, .png, .jpg, .jpeg): a magenta/black placeholder is used");
+    CHECK(find_diag(&d, SCN_W_MISSING_TEXTURE, NULL) == NULL); /* reported when textures are loaded */
 
     /* pixels: truncated PNG and huge header → placeholders */
     mr_diags td;
@@ -244,6 +242,9 @@ static void test_base(void) {
     int ph = scn_pack_load_textures(p, l, &td);
     CHECK_INT(ph, 5);
     dump(&td);
+    g = find_diag(&td, SCN_W_MISSING_TEXTURE, NULL);
+    CHECK(g && g->line == 10 && g->col == 9 && ends_with(g->file, "base/entity/sub/legacy.json"));
+    if (g) CHECK_STR(g->message, "texture \"textures/nothere\" not found (tried .tga, .png, .jpg, .jpeg): a magenta/black placeholder is used");
     const mr_diag *tr = find_diag(&td, SCN_W_TEXTURE_DECODE, NULL);
     CHECK(tr && ends_with(tr->file, "textures/trunc.png") && tr->level == MR_WARNING);
     if (tr) CHECK_STR(tr->message, "image cannot be decoded (truncated or not a PNG/TGA/JPEG): a magenta/black placeholder is used");

@@ -17,6 +17,7 @@
 #define MIN_RCS 212
 #define MIN_BONES 2319       /* bones of the geometries the entities reference (counted per reference) */
 /* References the extract itself lacks (checked by grep: no file defines them). */
+#define MIN_DECODED_TEXTURES 282 /* references resolving to a decoded image */
 #define MAX_MISSING_GEOMETRY 2   /* geometry.boat, geometry.chest_boat */
 #define MAX_MISSING_ANIM 14      /* e.g. animation.vex.move, controller.animation.player.base */
 #define MAX_MISSING_RC 1         /* controller.render.iron_golem */
@@ -76,6 +77,25 @@ int main(void) {
   CHECK(missing_rc <= MAX_MISSING_RC);
   CHECK(n_entities >= MIN_CLIENT_ENTITIES);
   CHECK(bones >= MIN_BONES);
+
+  /* every texture of every entity: decoded, or a placeholder with a warning (the extract ships
+   * the textures of only 17 mobs, NOTICE.md) */
+  mr_diags td;
+  mr_diags_init(&td);
+  int placeholders = 0, refs = 0;
+  for (int i = 0; i < ne; i++) {
+    placeholders += scn_pack_load_textures(p, scn_pack_entity_at(p, i), &td);
+    refs += scn_pack_entity_at(p, i)->n_textures;
+  }
+  printf("textures: %d references, %d placeholders; %d warnings, %d errors\n", refs, placeholders, td.n_warnings, td.n_errors);
+  CHECK_INT(td.n_errors, 0);
+  for (int i = 0; i < td.count; i++)
+    if (td.items[i].code != 3303) /* "not found" is expected here; anything else is printed */
+      printf("  texture %s: %s [E%d]\n", td.items[i].file, td.items[i].message, td.items[i].code);
+  CHECK(refs - placeholders >= MIN_DECODED_TEXTURES);
+  const scn_texture *pigtex = scn_entity_texture(scn_pack_entity(p, "minecraft:pig"), "default");
+  CHECK(pigtex && !pigtex->placeholder && pigtex->image.width > 0);
+  mr_diags_fini(&td);
 
   /* spot checks against the files */
   const scn_entity *pig = scn_pack_entity(p, "minecraft:pig");
