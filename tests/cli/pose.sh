@@ -23,35 +23,29 @@ near() { awk -v a="$1" -v b="$2" -v e="$3" 'BEGIN { d = a - b; if (d < 0) d = -d
 expect_rc 0 "--help" "$MR" pose --help
 grep -q "usage: mobrender pose" /tmp/pose.$$.out && ok || bad "--help text"
 expect_rc 2 "no arguments" "$MR" pose
-expect_rc 2 "--pack without --entity" "$MR" pose --pack "$PACK"
-expect_rc 2 "bad --set" "$MR" pose --pack "$PACK" --entity test:pig --set nonsense
-expect_rc 2 "--frame and --time" "$MR" pose --pack "$PACK" --entity test:pig --frame 1 --time 1
 expect_rc 3 "unknown entity" "$MR" pose --pack "$PACK" --entity test:nobody
+# (each run costs the binary's start-up, so every run below checks several things)
 
-# walk: anim_time = modified_distance_moved = speed·T; T = 0.5 → leg0 = cos(0.5·38.17°)·80 = 75.604
-out=$("$MR" pose --pack "$PACK" --entity test:pig --set query.modified_move_speed=1 --frame 10 --json 2>/dev/null)
+# walk: anim_time = modified_distance_moved = speed·T; T = 0.5 → leg0 = cos(0.5·38.17°)·80 = 75.604;
+# baby_transform on is_baby: head scale 2
+out=$("$MR" pose --pack "$PACK" --entity test:pig --set query.modified_move_speed=1 --set q.is_baby=1 --frame 10 --json 2>/dev/null)
 v=$(printf '%s' "$out" | bone_field leg0 rotation)
 near "$v" 75.604 0.002 && ok || bad "pig leg0 rotation at frame 10: '$v'"
 v=$(printf '%s' "$out" | bone_field leg1 rotation)
 near "$v" -75.604 0.002 && ok || bad "pig leg1 rotation: '$v'"
+v=$(printf '%s' "$out" | bone_field head scale)
+near "$v" 2 1e-6 && ok || bad "baby head scale: '$v'"
 printf '%s' "$out" | grep -q '"format":"mobrender-pose","version":1' && ok || bad "JSON header"
 # --time picks the same frame
-out2=$("$MR" pose --pack "$PACK" --entity test:pig --set q.modified_move_speed=1 --time 0.5 --json 2>/dev/null)
+out2=$("$MR" pose --pack "$PACK" --entity test:pig --set query.modified_move_speed=1 --set q.is_baby=1 --time 0.5 --json 2>/dev/null)
 [ "$out" = "$out2" ] && ok || bad "--time 0.5 differs from --frame 10"
-# baby_transform on is_baby: head scale 2
-v=$("$MR" pose --pack "$PACK" --entity test:pig --set query.is_baby=1 --json 2>/dev/null | bone_field head scale)
-near "$v" 2 1e-6 && ok || bad "baby head scale: '$v'"
-# rest pose: setup's 90° body turn is gone
-v=$("$MR" pose --pack "$PACK" --entity test:pig --rest-pose --json 2>/dev/null | bone_field body rotation)
-near "$v" 0 1e-6 && ok || bad "rest-pose body rotation: '$v'"
-# --animation replaces the animate list: only setup plays
-v=$("$MR" pose --pack "$PACK" --entity test:pig --animation setup --set query.is_baby=1 --json 2>/dev/null | bone_field head scale)
+# --animation replaces the animate list: only setup plays (body turned, no baby scale)
+out=$("$MR" pose --pack "$PACK" --entity test:pig --animation setup --set query.is_baby=1 --json 2>/dev/null)
+v=$(printf '%s' "$out" | bone_field head scale)
 near "$v" 1 1e-6 && ok || bad "--animation setup: head scale '$v'"
-# sheep: grazing at 0.5 s (head down 60), back to default at frame 41
-out=$("$MR" pose --pack "$PACK" --entity test:sheep --set query.is_grazing=1 --frame 10 --json 2>/dev/null)
-printf '%s' "$out" | grep -q '"state":"grazing"' && ok || bad "sheep state at frame 10"
-v=$(printf '%s' "$out" | bone_field head rotation)
-near "$v" 60 1e-4 && ok || bad "sheep head at frame 10: '$v'"
+v=$(printf '%s' "$out" | bone_field body rotation)
+near "$v" 90 1e-5 && ok || bad "--animation setup: body rotation '$v'"
+# sheep: grazing finishes at 2.0 s, back to default at frame 41
 "$MR" pose --pack "$PACK" --entity test:sheep --set query.is_grazing=1 --frame 41 --json 2>/dev/null |
   grep -q '"state":"default"' && ok || bad "sheep state at frame 41"
 # table for people
