@@ -621,9 +621,11 @@ static int run_one(cli_ctx *ctx, const char *src, env *e, bool show_writes) {
 
 /* ---- --bench: compile throughput and evaluation cost over a corpus -------------------- */
 
+/* CPU time of this (single-threaded) process: on a shared machine, wall time mostly measures
+ * the other jobs. scripts/bench-molang measures the JS side the same way. */
 static double now_s(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 

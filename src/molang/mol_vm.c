@@ -83,6 +83,22 @@ static void copy_members(mol_value *slots, int count, const mol_copy_pair *pr, m
   }
 }
 
+/* Dispatch: computed goto where the compiler has it (one indirect jump per instruction, each
+ * predicted on its own), a switch elsewhere. VM_CASE opens an instruction, VM_NEXT ends it. */
+#if defined(__GNUC__) && !defined(MOL_NO_COMPUTED_GOTO)
+#define VM_THREADED 1
+#define VM_CASE(op) L_##op:
+#define VM_NEXT()                   \
+  do {                              \
+    ins = *pc++;                    \
+    a = MOL_ARG(ins);               \
+    goto *vm_labels[MOL_OP(ins)];   \
+  } while (0)
+#else
+#define VM_CASE(op) case op:
+#define VM_NEXT() goto vm_next
+#endif
+
 mol_value mol_eval(const mol_program *p, mol_ctx *c) {
   if (!p) return mol_num(0.0f);
   if (p->is_const) return p->const_value;
@@ -98,247 +114,316 @@ mol_value mol_eval(const mol_program *p, mol_ctx *c) {
   mol_rng rng = {c->seed, 0, 0};
   mol_value *vars = c->vars ? c->vars->slots : NULL;
   int nvars = c->vars ? c->vars->count : 0;
-  for (;;) {
-    uint32_t ins = *pc++;
-    int32_t a = MOL_ARG(ins);
-    switch (MOL_OP(ins)) {
-      case OP_PUSHK: ++top, top->kind = MOL_NUM, top->num = k[a]; break;
-      case OP_PUSHS: ++top, top->kind = MOL_STR, top->num = 0.0f, top->str = strs[a]; break;
-      case OP_PUSHTHIS: ++top, top->kind = MOL_NUM, top->num = c->this_value; break;
-      case OP_POP: top -= a; break;
-      case OP_LOADV:
-      case OP_LOADV_G: {
-        ++top;
-        *top = a < nvars ? vars[a] : unset;
-        if (top->kind == MOL_NULL && MOL_OP(ins) == OP_LOADV) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
-        break;
-      }
-      case OP_LOADT:
-      case OP_LOADT_G:
-        ++top;
-        *top = temps[a];
-        if (top->kind == MOL_NULL && MOL_OP(ins) == OP_LOADT) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
-        break;
-      case OP_LOADC:
-      case OP_LOADC_G:
-        ++top;
-        *top = c->context && a < c->context->count ? c->context->slots[a] : unset;
-        if (top->kind == MOL_NULL && MOL_OP(ins) == OP_LOADC) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
-        break;
-      case OP_STOREV:
-        if (a < nvars) {
-          vars[a] = *top;
-          if (c->on_write) c->on_write(c->user, MOL_SPACE_VARIABLE, a, *top);
-        }
-        break;
-      case OP_STORET:
-        temps[a] = *top;
-        if (c->on_write) c->on_write(c->user, MOL_SPACE_TEMP, a, *top);
-        break;
-      case OP_STOREC:
-        if (c->context && a < c->context->count) {
-          c->context->slots[a] = *top;
-          if (c->on_write) c->on_write(c->user, MOL_SPACE_CONTEXT, a, *top);
-        }
-        break;
-      case OP_STOREV_POP:
-        if (a < nvars) {
-          vars[a] = *top;
-          if (c->on_write) c->on_write(c->user, MOL_SPACE_VARIABLE, a, *top);
-        }
-        --top;
-        break;
-      case OP_STORET_POP:
-        temps[a] = *top;
-        if (c->on_write) c->on_write(c->user, MOL_SPACE_TEMP, a, *top);
-        --top;
-        break;
-      case OP_STOREC_POP:
-        if (c->context && a < c->context->count) {
-          c->context->slots[a] = *top;
-          if (c->on_write) c->on_write(c->user, MOL_SPACE_CONTEXT, a, *top);
-        }
-        --top;
-        break;
-      case OP_COPYV: {
-        const mol_copy_pair *pr = c->syms ? molS_pair(c->syms, a) : NULL;
-        if (pr && vars) copy_members(vars, nvars, pr, c, MOL_SPACE_VARIABLE);
-        break;
-      }
-      case OP_COPYT: copy_members(temps, p->ntemps, &p->temp_pairs[a], c, MOL_SPACE_TEMP); break;
-      case OP_QUERY:
-      case OP_QUERY_G: {
-        uint32_t w = *pc++;
-        int nargs = (int)(w & 0xffu);
-        uint32_t mi = w >> 8;
-        mol_call call = {a, nargs, top - nargs + 1, mi == 0xffffffu ? NULL : strs[mi]};
-        mol_query_fn fn = a < c->n_queries ? c->queries[a] : NULL;
-        mol_value r = fn ? fn(c->user, &call) : unset;
-        top -= nargs;
-        *++top = r;
-        if (r.kind == MOL_NULL && MOL_OP(ins) == OP_QUERY) c->stats.unknown_query++, top->kind = MOL_NUM, top->num = 0.0f;
-        break;
-      }
-      case OP_MATH: {
-        int n = mol_math_fns[a].arity;
-        float args[3];
-        for (int i = 0; i < n; i++) args[i] = num_of(top - n + 1 + i, c);
-        int dz = 0;
-        float r = molM_call(a, args, &dz);
-        if (dz) c->stats.div_by_zero++;
-        top -= n - 1;
-        top->kind = MOL_NUM, top->num = r;
-        break;
-      }
-      case OP_RANDOM: {
-        rng.site = *pc++;
-        int n = mol_math_fns[a].arity;
-        float args[3];
-        for (int i = 0; i < n; i++) args[i] = num_of(top - n + 1 + i, c);
-        if (n == 3 && args[0] > 0.0f) budget -= args[0] > (float)MOL_MAX_LOOP ? MOL_MAX_LOOP : (int64_t)args[0];
-        float r = molM_random(a, args, &rng, &c->stats.loop_capped);
-        top -= n - 1;
-        top->kind = MOL_NUM, top->num = r;
-        break;
-      }
-      case OP_NEG: top->num = -num_of(top, c), top->kind = MOL_NUM; break;
-      case OP_NOT: top->num = truthy(top) ? 0.0f : 1.0f, top->kind = MOL_NUM; break;
-#define ARITH(OPC, EXPR)                                              \
-  case OPC: {                                                         \
-    float x = num_of(top - 1, c), y = num_of(top, c);                 \
-    --top;                                                            \
-    top->kind = MOL_NUM, top->num = (EXPR);                           \
-    break;                                                            \
+  uint32_t ins;
+  int32_t a;
+#ifdef VM_THREADED
+  /* ORDER OP */
+  static const void *const vm_labels[OP_N_OPS] = {
+      &&L_OP_PUSHK, &&L_OP_PUSHS, &&L_OP_PUSHTHIS, &&L_OP_POP, &&L_OP_LOADV, &&L_OP_LOADV_G, &&L_OP_LOADT,
+      &&L_OP_LOADT_G, &&L_OP_LOADC, &&L_OP_LOADC_G, &&L_OP_STOREV, &&L_OP_STORET, &&L_OP_STOREC,
+      &&L_OP_STOREV_POP, &&L_OP_STORET_POP, &&L_OP_STOREC_POP, &&L_OP_COPYV, &&L_OP_COPYT, &&L_OP_QUERY,
+      &&L_OP_QUERY_G, &&L_OP_MATH, &&L_OP_RANDOM, &&L_OP_NEG, &&L_OP_NOT, &&L_OP_ADD, &&L_OP_SUB, &&L_OP_MUL,
+      &&L_OP_DIV, &&L_OP_LT, &&L_OP_LE, &&L_OP_GT, &&L_OP_GE, &&L_OP_EQ, &&L_OP_NE, &&L_OP_ADDK, &&L_OP_SUBK,
+      &&L_OP_MULK, &&L_OP_DIVK, &&L_OP_LTK, &&L_OP_LEK, &&L_OP_GTK, &&L_OP_GEK, &&L_OP_BOOL, &&L_OP_JMP,
+      &&L_OP_JMPF, &&L_OP_ANDJ, &&L_OP_ORJ, &&L_OP_COALESCE, &&L_OP_ARRAY, &&L_OP_ARROW, &&L_OP_LOOPINIT,
+      &&L_OP_LOOPNEXT, &&L_OP_LOOPBACK, &&L_OP_EACH, &&L_OP_RET,
+  };
+  _Static_assert(sizeof vm_labels / sizeof vm_labels[0] == OP_N_OPS, "vm_labels out of ORDER OP");
+  VM_NEXT();
+#else
+vm_next:
+  ins = *pc++;
+  a = MOL_ARG(ins);
+  switch (MOL_OP(ins)) {
+#endif
+  VM_CASE(OP_PUSHK) {
+    ++top, top->kind = MOL_NUM, top->num = k[a];
+    VM_NEXT();
   }
-      ARITH(OP_ADD, x + y)
-      ARITH(OP_SUB, x - y)
-      ARITH(OP_MUL, x * y)
-      ARITH(OP_LT, (float)(x < y))
-      ARITH(OP_LE, (float)(x <= y))
-      ARITH(OP_GT, (float)(x > y))
-      ARITH(OP_GE, (float)(x >= y))
-#undef ARITH
-#define ARITHK(OPC, EXPR)                                             \
-  case OPC: {                                                         \
-    float x = num_of(top, c), y = k[a];                               \
-    top->kind = MOL_NUM, top->num = (EXPR);                           \
-    break;                                                            \
+  VM_CASE(OP_PUSHS) {
+    ++top, top->kind = MOL_STR, top->num = 0.0f, top->str = strs[a];
+    VM_NEXT();
   }
-      ARITHK(OP_ADDK, x + y)
-      ARITHK(OP_SUBK, x - y)
-      ARITHK(OP_MULK, x * y)
-      ARITHK(OP_LTK, (float)(x < y))
-      ARITHK(OP_LEK, (float)(x <= y))
-      ARITHK(OP_GTK, (float)(x > y))
-      ARITHK(OP_GEK, (float)(x >= y))
-#undef ARITHK
-      case OP_DIVK: {
-        float x = num_of(top, c), y = k[a];
-        top->kind = MOL_NUM;
-        if (y == 0.0f) c->stats.div_by_zero++, top->num = 0.0f;
-        else top->num = x / y;
-        break;
-      }
-      case OP_DIV: {
-        float x = num_of(top - 1, c), y = num_of(top, c);
-        --top;
-        top->kind = MOL_NUM;
-        if (y == 0.0f) c->stats.div_by_zero++, top->num = 0.0f;
-        else top->num = x / y;
-        break;
-      }
-      case OP_EQ:
-      case OP_NE: {
-        bool eq = values_equal(top - 1, top);
-        --top;
-        top->kind = MOL_NUM, top->num = (float)(eq == (MOL_OP(ins) == OP_EQ));
-        break;
-      }
-      case OP_BOOL: top->num = truthy(top) ? 1.0f : 0.0f, top->kind = MOL_NUM; break;
-      case OP_JMP: pc += a; break;
-      case OP_JMPF:
-        if (!truthy(top)) pc += a;
-        --top;
-        break;
-      case OP_ANDJ:
-        if (!truthy(top)) top->kind = MOL_NUM, top->num = 0.0f, pc += a;
-        else --top;
-        break;
-      case OP_ORJ:
-        if (truthy(top)) top->kind = MOL_NUM, top->num = 1.0f, pc += a;
-        else --top;
-        break;
-      case OP_COALESCE:
-        if (top->kind == MOL_NULL) --top;
-        else pc += a;
-        break;
-      case OP_ARRAY: {
-        const char *name = strs[a];
-        float f = num_of(top, c);
-        const mol_array *arr = NULL;
-        for (int i = 0; i < c->n_arrays; i++)
-          if (c->arrays[i].name == name || strcmp(c->arrays[i].name, name) == 0) {
-            arr = &c->arrays[i];
-            break;
-          }
-        if (!arr || arr->count <= 0) {
-          c->stats.bad_reference++;
-          top->kind = MOL_NUM, top->num = 0.0f;
-          break;
-        }
-        /* index rule (§6): truncate toward zero, negative → 0, then modulo the length */
-        long idx = f > 0.0f ? (f >= 2147483647.0f ? 2147483647L : (long)f) : 0;
-        top->kind = MOL_STR, top->num = 0.0f, top->str = arr->items[idx % arr->count];
-        break;
-      }
-      case OP_ARROW: {
-        mol_value r = unset;
-        if (top->kind == MOL_ENTITY && c->arrow) r = c->arrow(c->user, *top, strs[a]);
-        else c->stats.bad_reference++;
-        if (r.kind == MOL_NULL) r = mol_num(0.0f);
-        *top = r;
-        break;
-      }
-      case OP_LOOPINIT: {
-        float n = num_of(top, c);
-        if (n > (float)MOL_MAX_LOOP) c->stats.loop_capped++, n = (float)MOL_MAX_LOOP;
-        top->kind = MOL_NUM, top->num = n >= 1.0f ? truncf(n) : 0.0f;
-        break;
-      }
-      case OP_LOOPNEXT:
-        if (top->num <= 0.0f) pc += a;
-        else top->num -= 1.0f;
-        break;
-      case OP_LOOPBACK:
-        budget += a; /* a < 0: the length of the loop body */
-        if (budget < 0) {
-          c->stats.budget_exceeded++;
-          return mol_num(0.0f);
-        }
-        pc += a;
-        break;
-      case OP_EACH: {
-        uint32_t w = *pc++;
-        int space = (int)(w >> 24), slot = (int)(w & 0xffffffu);
-        mol_value v = *top--;
-        if (v.kind != MOL_ENTITY) { /* offline, collections hold at most one entity */
-          pc += a;
-          break;
-        }
-        if (space == MOL_SPACE_TEMP) temps[slot] = v;
-        else if (slot < nvars) vars[slot] = v;
-        if (c->on_write) c->on_write(c->user, space, slot, v);
-        break;
-      }
-      case OP_RET: {
-        mol_value r = *top;
-        if (r.kind == MOL_NULL) r = mol_num(0.0f);
-        if (r.kind != MOL_STR) r.str = NULL;
-        return r;
-      }
-      default: return mol_num(0.0f); /* unreachable: the compiler emits only the ops above */
+  VM_CASE(OP_PUSHTHIS) {
+    ++top, top->kind = MOL_NUM, top->num = c->this_value;
+    VM_NEXT();
+  }
+  VM_CASE(OP_POP) {
+    top -= a;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOADV) {
+    ++top;
+    *top = a < nvars ? vars[a] : unset;
+    if (top->kind == MOL_NULL) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOADV_G) {
+    ++top;
+    *top = a < nvars ? vars[a] : unset;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOADT) {
+    ++top;
+    *top = temps[a];
+    if (top->kind == MOL_NULL) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOADT_G) {
+    ++top;
+    *top = temps[a];
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOADC) {
+    ++top;
+    *top = c->context && a < c->context->count ? c->context->slots[a] : unset;
+    if (top->kind == MOL_NULL) c->stats.unset_variable++, top->kind = MOL_NUM, top->num = 0.0f;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOADC_G) {
+    ++top;
+    *top = c->context && a < c->context->count ? c->context->slots[a] : unset;
+    VM_NEXT();
+  }
+  VM_CASE(OP_STOREV) {
+    if (a < nvars) {
+      vars[a] = *top;
+      if (c->on_write) c->on_write(c->user, MOL_SPACE_VARIABLE, a, *top);
     }
+    VM_NEXT();
   }
+  VM_CASE(OP_STORET) {
+    temps[a] = *top;
+    if (c->on_write) c->on_write(c->user, MOL_SPACE_TEMP, a, *top);
+    VM_NEXT();
+  }
+  VM_CASE(OP_STOREC) {
+    if (c->context && a < c->context->count) {
+      c->context->slots[a] = *top;
+      if (c->on_write) c->on_write(c->user, MOL_SPACE_CONTEXT, a, *top);
+    }
+    VM_NEXT();
+  }
+  VM_CASE(OP_STOREV_POP) {
+    if (a < nvars) {
+      vars[a] = *top;
+      if (c->on_write) c->on_write(c->user, MOL_SPACE_VARIABLE, a, *top);
+    }
+    --top;
+    VM_NEXT();
+  }
+  VM_CASE(OP_STORET_POP) {
+    temps[a] = *top;
+    if (c->on_write) c->on_write(c->user, MOL_SPACE_TEMP, a, *top);
+    --top;
+    VM_NEXT();
+  }
+  VM_CASE(OP_STOREC_POP) {
+    if (c->context && a < c->context->count) {
+      c->context->slots[a] = *top;
+      if (c->on_write) c->on_write(c->user, MOL_SPACE_CONTEXT, a, *top);
+    }
+    --top;
+    VM_NEXT();
+  }
+  VM_CASE(OP_COPYV) {
+    const mol_copy_pair *pr = c->syms ? molS_pair(c->syms, a) : NULL;
+    if (pr && vars) copy_members(vars, nvars, pr, c, MOL_SPACE_VARIABLE);
+    VM_NEXT();
+  }
+  VM_CASE(OP_COPYT) {
+    copy_members(temps, p->ntemps, &p->temp_pairs[a], c, MOL_SPACE_TEMP);
+    VM_NEXT();
+  }
+  VM_CASE(OP_QUERY)
+  VM_CASE(OP_QUERY_G) {
+    uint32_t w = *pc++;
+    int nargs = (int)(w & 0xffu);
+    uint32_t mi = w >> 8;
+    mol_call call = {a, nargs, top - nargs + 1, mi == 0xffffffu ? NULL : strs[mi]};
+    mol_query_fn fn = a < c->n_queries ? c->queries[a] : NULL;
+    mol_value r = fn ? fn(c->user, &call) : unset;
+    top -= nargs;
+    *++top = r;
+    if (r.kind == MOL_NULL && MOL_OP(ins) == OP_QUERY) c->stats.unknown_query++, top->kind = MOL_NUM, top->num = 0.0f;
+    VM_NEXT();
+  }
+  VM_CASE(OP_MATH) {
+    int n = mol_math_fns[a].arity;
+    float args[3];
+    for (int i = 0; i < n; i++) args[i] = num_of(top - n + 1 + i, c);
+    int dz = 0;
+    float r = molM_call(a, args, &dz);
+    if (dz) c->stats.div_by_zero++;
+    top -= n - 1;
+    top->kind = MOL_NUM, top->num = r;
+    VM_NEXT();
+  }
+  VM_CASE(OP_RANDOM) {
+    rng.site = *pc++;
+    int n = mol_math_fns[a].arity;
+    float args[3];
+    for (int i = 0; i < n; i++) args[i] = num_of(top - n + 1 + i, c);
+    if (n == 3 && args[0] > 0.0f) budget -= args[0] > (float)MOL_MAX_LOOP ? MOL_MAX_LOOP : (int64_t)args[0];
+    float r = molM_random(a, args, &rng, &c->stats.loop_capped);
+    top -= n - 1;
+    top->kind = MOL_NUM, top->num = r;
+    VM_NEXT();
+  }
+  VM_CASE(OP_NEG) {
+    top->num = -num_of(top, c), top->kind = MOL_NUM;
+    VM_NEXT();
+  }
+  VM_CASE(OP_NOT) {
+    top->num = truthy(top) ? 0.0f : 1.0f, top->kind = MOL_NUM;
+    VM_NEXT();
+  }
+#define ARITH(OPC, EXPR)                                  \
+  VM_CASE(OPC) {                                          \
+    float x = num_of(top - 1, c), y = num_of(top, c);     \
+    --top;                                                \
+    top->kind = MOL_NUM, top->num = (EXPR);               \
+    VM_NEXT();                                            \
+  }
+#define ARITHK(OPC, EXPR)                                 \
+  VM_CASE(OPC) {                                          \
+    float x = num_of(top, c), y = k[a];                   \
+    top->kind = MOL_NUM, top->num = (EXPR);               \
+    VM_NEXT();                                            \
+  }
+  ARITH(OP_ADD, x + y)
+  ARITH(OP_SUB, x - y)
+  ARITH(OP_MUL, x * y)
+  ARITH(OP_LT, (float)(x < y))
+  ARITH(OP_LE, (float)(x <= y))
+  ARITH(OP_GT, (float)(x > y))
+  ARITH(OP_GE, (float)(x >= y))
+  ARITHK(OP_ADDK, x + y)
+  ARITHK(OP_SUBK, x - y)
+  ARITHK(OP_MULK, x * y)
+  ARITHK(OP_LTK, (float)(x < y))
+  ARITHK(OP_LEK, (float)(x <= y))
+  ARITHK(OP_GTK, (float)(x > y))
+  ARITHK(OP_GEK, (float)(x >= y))
+#undef ARITH
+#undef ARITHK
+  VM_CASE(OP_DIV) {
+    float x = num_of(top - 1, c), y = num_of(top, c);
+    --top;
+    top->kind = MOL_NUM;
+    if (y == 0.0f) c->stats.div_by_zero++, top->num = 0.0f;
+    else top->num = x / y;
+    VM_NEXT();
+  }
+  VM_CASE(OP_DIVK) {
+    float x = num_of(top, c), y = k[a];
+    top->kind = MOL_NUM;
+    if (y == 0.0f) c->stats.div_by_zero++, top->num = 0.0f;
+    else top->num = x / y;
+    VM_NEXT();
+  }
+  VM_CASE(OP_EQ)
+  VM_CASE(OP_NE) {
+    bool eq = values_equal(top - 1, top);
+    --top;
+    top->kind = MOL_NUM, top->num = (float)(eq == (MOL_OP(ins) == OP_EQ));
+    VM_NEXT();
+  }
+  VM_CASE(OP_BOOL) {
+    top->num = truthy(top) ? 1.0f : 0.0f, top->kind = MOL_NUM;
+    VM_NEXT();
+  }
+  VM_CASE(OP_JMP) {
+    pc += a;
+    VM_NEXT();
+  }
+  VM_CASE(OP_JMPF) {
+    if (!truthy(top)) pc += a;
+    --top;
+    VM_NEXT();
+  }
+  VM_CASE(OP_ANDJ) {
+    if (!truthy(top)) top->kind = MOL_NUM, top->num = 0.0f, pc += a;
+    else --top;
+    VM_NEXT();
+  }
+  VM_CASE(OP_ORJ) {
+    if (truthy(top)) top->kind = MOL_NUM, top->num = 1.0f, pc += a;
+    else --top;
+    VM_NEXT();
+  }
+  VM_CASE(OP_COALESCE) {
+    if (top->kind == MOL_NULL) --top;
+    else pc += a;
+    VM_NEXT();
+  }
+  VM_CASE(OP_ARRAY) {
+    const char *name = strs[a];
+    float f = num_of(top, c);
+    const mol_array *arr = NULL;
+    for (int i = 0; i < c->n_arrays && !arr; i++)
+      if (c->arrays[i].name == name || strcmp(c->arrays[i].name, name) == 0) arr = &c->arrays[i];
+    if (!arr || arr->count <= 0) {
+      c->stats.bad_reference++;
+      top->kind = MOL_NUM, top->num = 0.0f;
+    } else {
+      /* index rule (§6): truncate toward zero, negative → 0, then modulo the length */
+      long idx = f > 0.0f ? (f >= 2147483647.0f ? 2147483647L : (long)f) : 0;
+      top->kind = MOL_STR, top->num = 0.0f, top->str = arr->items[idx % arr->count];
+    }
+    VM_NEXT();
+  }
+  VM_CASE(OP_ARROW) {
+    mol_value r = unset;
+    if (top->kind == MOL_ENTITY && c->arrow) r = c->arrow(c->user, *top, strs[a]);
+    else c->stats.bad_reference++;
+    if (r.kind == MOL_NULL) r = mol_num(0.0f);
+    *top = r;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOOPINIT) {
+    float n = num_of(top, c);
+    if (n > (float)MOL_MAX_LOOP) c->stats.loop_capped++, n = (float)MOL_MAX_LOOP;
+    top->kind = MOL_NUM, top->num = n >= 1.0f ? truncf(n) : 0.0f;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOOPNEXT) {
+    if (top->num <= 0.0f) pc += a;
+    else top->num -= 1.0f;
+    VM_NEXT();
+  }
+  VM_CASE(OP_LOOPBACK) {
+    budget += a; /* a < 0: the length of the loop body */
+    if (budget < 0) {
+      c->stats.budget_exceeded++;
+      return mol_num(0.0f);
+    }
+    pc += a;
+    VM_NEXT();
+  }
+  VM_CASE(OP_EACH) {
+    uint32_t w = *pc++;
+    int space = (int)(w >> 24), slot = (int)(w & 0xffffffu);
+    mol_value v = *top--;
+    if (v.kind != MOL_ENTITY) { /* offline, collections hold at most one entity */
+      pc += a;
+    } else {
+      if (space == MOL_SPACE_TEMP) temps[slot] = v;
+      else if (slot < nvars) vars[slot] = v;
+      if (c->on_write) c->on_write(c->user, space, slot, v);
+    }
+    VM_NEXT();
+  }
+  VM_CASE(OP_RET) {
+    mol_value r = *top;
+    if (r.kind == MOL_NULL) r = mol_num(0.0f);
+    if (r.kind != MOL_STR) r.str = NULL;
+    return r;
+  }
+#ifndef VM_THREADED
+  default: return mol_num(0.0f); /* unreachable: the compiler emits only the ops above */
+  }
+#endif
 }
 
 float mol_eval_num(const mol_program *p, mol_ctx *c) {
