@@ -215,19 +215,22 @@ static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t
       sf.albedo = v3_from(o->ground_albedo);
       n = v3_make(0, 1, 0);
       if (depth == 0 && o->shadow_catcher) {
-        /* shadow catcher: alpha = 1 − (lit / unoccluded) of the ground, colour black */
+        /* shadow catcher: alpha = 1 − (lit / unoccluded) of the ground, colour black. Every
+         * light is sampled (environments twice): the ratio is noisy when lights are picked at
+         * random, and this term covers most pixels of a typical frame */
         if (nl == 0) break;
-        float ul = rt_sampler_1d(&s), lu[2];
-        rt_sampler_2d(&s, lu);
-        int li = (int)(ul * nl);
-        if (li >= nl) li = nl - 1;
-        v3 wi, Le;
-        float pl, dist;
         acc->catch_n += 1;
-        if (light_sample(r, cam, li, p, lu, &wi, &Le, &pl, &dist) && wi.y > 0) {
-          float un = (0.2126f * Le.x + 0.7152f * Le.y + 0.0722f * Le.z) * wi.y / (pl * sel);
-          if (isfinite(un)) {
-            ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s.pixel_seed ^ si, 0x5bd1e995u));
+        for (int li = 0; li < nl; li++) {
+          int reps = r->lights[li].kind == SCN_LIGHT_ENV ? 2 : 1;
+          for (int k = 0; k < reps; k++) {
+            float lu[2];
+            rt_sampler_2d(&s, lu);
+            v3 wi, Le;
+            float pl, dist;
+            if (!light_sample(r, cam, li, p, lu, &wi, &Le, &pl, &dist) || wi.y <= 0) continue;
+            float un = (0.2126f * Le.x + 0.7152f * Le.y + 0.0722f * Le.z) * wi.y / (pl * (float)reps);
+            if (!isfinite(un)) continue;
+            ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s.pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k)));
             st->shadow_rays++;
             acc->catch_u += un;
             if (!occluded(r, &c, offset_origin(p, n, wi), wi, dist)) acc->catch_o += un;
