@@ -175,6 +175,35 @@ int main(void) {
     CHECK_STR(r.fr.controllers[0].state, "grazing");
     fx_run_end(&r);
   }
+  /* any_animation_finished: the shorter of two once-animations ends the state */
+  {
+    scn_entity *e = fx_entity(&F, "t:any", G);
+    scn_controller *c = fx_ctrl(&F, "controller.animation.any", 2);
+    c->states[0].name = "play";
+    c->states[1].name = "done";
+    const char *a0[2] = {"short", "long"};
+    fx_state_anims(&F, &c->states[0], 2, a0, NULL);
+    int t0[1] = {1};
+    const char *c0[1] = {"query.any_animation_finished"};
+    fx_state_transitions(&F, &c->states[0], 1, t0, c0);
+    fx_entity_anim(e, "short", const_anim("animation.short", 0, "1", SCN_LOOP_ONCE, 0.5f), NULL);
+    fx_entity_anim(e, "long", const_anim("animation.long", 1, "1", SCN_LOOP_ONCE, 2.0f), NULL);
+    fx_animate(&F, e, fx_entity_anim(e, "ctrl", NULL, c), NULL);
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    fx_frame_bone(&r, 10, 0, &F);
+    CHECK_STR(r.fr.controllers[0].state, "play"); /* short finishes at 0.5 s = frame 10 */
+    fx_frame_bone(&r, 11, 0, &F);
+    CHECK_STR(r.fr.controllers[0].state, "done");
+    fx_run_end(&r);
+    c->states[0].transitions[0].condition = fx_prog(&F, "query.all_animations_finished");
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    fx_frame_bone(&r, 11, 0, &F);
+    CHECK_STR(r.fr.controllers[0].state, "play");
+    fx_frame_bone(&r, 41, 0, &F);
+    CHECK_STR(r.fr.controllers[0].state, "done");
+    fx_run_end(&r);
+  }
   /* nested controllers multiply weights: root 0.5 × inner state entry 0.5 × 40 = 10 */
   {
     scn_entity *e = fx_entity(&F, "t:nest", G);

@@ -128,6 +128,17 @@ int main(void) {
     au->anim_time_update = fx_prog(&F, "query.anim_time + query.delta_time * 2");
     CHECK_NEAR(rot_at(au, -1, 10, 20, 0), 10.0, 1e-3); /* anim_time 1.0 at t = 0.5 */
   }
+  /* loop_delay 0.5: a 1.5 s cycle holding the last pose during the delay [infer, §4.4] */
+  {
+    scn_animation *ld = fx_anim(&F, "animation.ld", SCN_LOOP_REPEAT, 1.0f, 1);
+    k = fx_keys(&F, ld, 0, "head", SCN_ROTATION, 2);
+    fx_key3(&k[0], 0.0f, 0, 0, 0);
+    fx_key3(&k[1], 1.0f, 10, 0, 0);
+    ld->loop_delay = fx_prog(&F, "0.5");
+    CHECK_NEAR(rot_at(ld, -1, 10, 20, 0), 5.0, 1e-3);  /* 0.5 s */
+    CHECK_NEAR(rot_at(ld, -1, 24, 20, 0), 10.0, 1e-3); /* 1.2 s: in the delay, last pose */
+    CHECK_NEAR(rot_at(ld, -1, 32, 20, 0), 1.0, 1e-3);  /* 1.6 s: 0.1 s into the second cycle */
+  }
   CHECK_INT(F.diags.n_errors, 0);
   fx_fini(&F);
   return check_summary("anim.keyframes");
