@@ -39,6 +39,8 @@ typedef enum mol_op {
   OP_LT, OP_LE, OP_GT, OP_GE, OP_EQ, OP_NE,
   OP_ADDK, OP_SUBK, OP_MULK, OP_DIVK,   /* top = top op k[A]: a constant right operand */
   OP_LTK, OP_LEK, OP_GTK, OP_GEK,
+  OP_ADDV, OP_SUBV, OP_MULV, OP_DIVV,   /* top = top op variable A: a variable right operand */
+  OP_LTV, OP_LEV, OP_GTV, OP_GEV,
   OP_BOOL,       /* top = truthy(top) ? 1 : 0 */
   OP_JMP,        /* pc += A */
   OP_JMPF,       /* pop; if false pc += A */
@@ -52,6 +54,7 @@ typedef enum mol_op {
   OP_LOOPBACK,   /* pc += A (A < 0), charging |A| to the instruction budget */
   OP_EACH,       /* pop collection; A = exit offset; extra word: space << 24 | slot */
   OP_RET,        /* return top */
+  OP_RET0,       /* return 0.0 (the end of a complex expression) */
   OP_N_OPS
 } mol_op;
 

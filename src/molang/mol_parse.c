@@ -778,6 +778,8 @@ static void subexpr(mol_parser *P, expdesc *e, int limit) {
     if (r.k == E_NUM && code <= OP_GE && !(lconst && l.k == E_STR)) {
       /* a constant right operand travels in the instruction: no push, no jump can land here */
       emit(P, (mol_op)(OP_ADDK + (code - OP_ADD)), numk(P, r.num), 0);
+    } else if (r.k == E_LOAD && r.op == OP_LOADV && code <= OP_GE) {
+      emit(P, (mol_op)(OP_ADDV + (code - OP_ADD)), r.arg, 0); /* likewise a variable */
     } else {
       discharge(P, &r, false);
       emit(P, code, 0, -1);
@@ -874,8 +876,7 @@ static void program(mol_parser *P) {
   }
   statement_list(P, TK_EOF);
   if (P->tk.t != TK_EOF) error_unexpected(P);
-  emit(P, OP_PUSHK, numk(P, 0.0f), 1);
-  emit(P, OP_RET, 0, -1);
+  emit(P, OP_RET0, 0, 0); /* no return executed: 0.0 */
 }
 
 static uint32_t hash_source(const char *s, size_t n) {

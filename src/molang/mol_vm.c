@@ -124,9 +124,10 @@ mol_value mol_eval(const mol_program *p, mol_ctx *c) {
       &&L_OP_STOREV_POP, &&L_OP_STORET_POP, &&L_OP_STOREC_POP, &&L_OP_COPYV, &&L_OP_COPYT, &&L_OP_QUERY,
       &&L_OP_QUERY_G, &&L_OP_MATH, &&L_OP_RANDOM, &&L_OP_NEG, &&L_OP_NOT, &&L_OP_ADD, &&L_OP_SUB, &&L_OP_MUL,
       &&L_OP_DIV, &&L_OP_LT, &&L_OP_LE, &&L_OP_GT, &&L_OP_GE, &&L_OP_EQ, &&L_OP_NE, &&L_OP_ADDK, &&L_OP_SUBK,
-      &&L_OP_MULK, &&L_OP_DIVK, &&L_OP_LTK, &&L_OP_LEK, &&L_OP_GTK, &&L_OP_GEK, &&L_OP_BOOL, &&L_OP_JMP,
+      &&L_OP_MULK, &&L_OP_DIVK, &&L_OP_LTK, &&L_OP_LEK, &&L_OP_GTK, &&L_OP_GEK, &&L_OP_ADDV, &&L_OP_SUBV, &&L_OP_MULV, &&L_OP_DIVV, &&L_OP_LTV,
+      &&L_OP_LEV, &&L_OP_GTV, &&L_OP_GEV, &&L_OP_BOOL, &&L_OP_JMP,
       &&L_OP_JMPF, &&L_OP_ANDJ, &&L_OP_ORJ, &&L_OP_COALESCE, &&L_OP_ARRAY, &&L_OP_ARROW, &&L_OP_LOOPINIT,
-      &&L_OP_LOOPNEXT, &&L_OP_LOOPBACK, &&L_OP_EACH, &&L_OP_RET,
+      &&L_OP_LOOPNEXT, &&L_OP_LOOPBACK, &&L_OP_EACH, &&L_OP_RET, &&L_OP_RET0,
   };
   _Static_assert(sizeof vm_labels / sizeof vm_labels[0] == OP_N_OPS, "vm_labels out of ORDER OP");
   VM_NEXT();
@@ -305,8 +306,28 @@ vm_next:
   ARITHK(OP_LEK, (float)(x <= y))
   ARITHK(OP_GTK, (float)(x > y))
   ARITHK(OP_GEK, (float)(x >= y))
+  /* a variable right operand: exactly LOADV A then the operator */
+#define ARITHV(OPC, EXPR)                                                            \
+  VM_CASE(OPC) {                                                                     \
+    float x = num_of(top, c), y;                                                     \
+    const mol_value *v = a < nvars ? &vars[a] : &unset;                              \
+    if (v->kind == MOL_NUM) y = v->num;                                              \
+    else if (v->kind == MOL_NULL) c->stats.unset_variable++, y = 0.0f;               \
+    else y = num_of(v, c);                                                           \
+    top->kind = MOL_NUM, top->num = (EXPR);                                          \
+    VM_NEXT();                                                                       \
+  }
+  ARITHV(OP_ADDV, x + y)
+  ARITHV(OP_SUBV, x - y)
+  ARITHV(OP_MULV, x * y)
+  ARITHV(OP_DIVV, y == 0.0f ? (c->stats.div_by_zero++, 0.0f) : x / y)
+  ARITHV(OP_LTV, (float)(x < y))
+  ARITHV(OP_LEV, (float)(x <= y))
+  ARITHV(OP_GTV, (float)(x > y))
+  ARITHV(OP_GEV, (float)(x >= y))
 #undef ARITH
 #undef ARITHK
+#undef ARITHV
   VM_CASE(OP_DIV) {
     float x = num_of(top - 1, c), y = num_of(top, c);
     --top;
@@ -413,6 +434,9 @@ vm_next:
       if (c->on_write) c->on_write(c->user, space, slot, v);
     }
     VM_NEXT();
+  }
+  VM_CASE(OP_RET0) {
+    return mol_num(0.0f);
   }
   VM_CASE(OP_RET) {
     mol_value r = *top;
