@@ -732,14 +732,16 @@ static bool write_report(diff_run *r, int counts[6], const char *overall) {
   fprintf(f, " — %s</h1>\n<p>%d image%s: %d pass, %d warn, %d fail, %d missing, %d mismatched, %d unreadable.</p>\n",
           overall, r->n, r->n == 1 ? "" : "s", counts[V_PASS], counts[V_WARN], counts[V_FAIL], counts[V_MISSING],
           counts[V_MISMATCH], counts[V_UNREADABLE]);
-  fprintf(f, "<p>Thresholds — colour: fail %g, failpercent %g %%, hardfail %s%g, warn %g, warnpercent %g %%; "
-             "alpha: fail %g, failpercent %g %%, hardfail %s%g, warn %g, warnpercent %g %%. "
+  char hc[32] = "off", ha[32] = "off";
+  if (r->o.colour.hardfail > 0) snprintf(hc, sizeof hc, "%g", (double)r->o.colour.hardfail);
+  if (r->o.alpha.hardfail > 0) snprintf(ha, sizeof ha, "%g", (double)r->o.alpha.hardfail);
+  fprintf(f, "<p>Thresholds — colour and layers: fail %g, failpercent %g %%, hardfail %s, warn %g, warnpercent %g %%; "
+             "alpha: fail %g, failpercent %g %%, hardfail %s, warn %g, warnpercent %g %%. "
              "Difference pictures: per pixel the largest channel error, scaled %s, inferno colour map.</p>\n",
-          (double)r->o.colour.fail, (double)r->o.colour.failpercent, r->o.colour.hardfail > 0 ? "" : "off ",
-          (double)r->o.colour.hardfail, (double)r->o.colour.warn, (double)r->o.colour.warnpercent,
-          (double)r->o.alpha.fail, (double)r->o.alpha.failpercent, r->o.alpha.hardfail > 0 ? "" : "off ",
-          (double)r->o.alpha.hardfail, (double)r->o.alpha.warn, (double)r->o.alpha.warnpercent,
-          r->o.diff_scale > 0 ? "by --diff-scale" : "so the largest error (or the fail threshold, if larger) is white-yellow");
+          (double)r->o.colour.fail, (double)r->o.colour.failpercent, hc, (double)r->o.colour.warn,
+          (double)r->o.colour.warnpercent, (double)r->o.alpha.fail, (double)r->o.alpha.failpercent, ha,
+          (double)r->o.alpha.warn, (double)r->o.alpha.warnpercent,
+          r->o.diff_scale > 0 ? "by --diff-scale" : "so the largest error (or the fail threshold, if larger) is pale yellow");
   diff_case **order = malloc(sizeof *order * (size_t)(r->n ? r->n : 1));
   if (!order) {
     fclose(f);
