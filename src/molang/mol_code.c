@@ -16,27 +16,46 @@ const char *const mol_op_names[] = {
 };
 _Static_assert(sizeof mol_op_names / sizeof mol_op_names[0] == OP_N_OPS, "mol_op_names out of ORDER OP");
 
-void molK_init(mol_fs *fs) { memset(fs, 0, sizeof *fs); }
+void molK_init(mol_fs *fs, mol_fs_store *store) {
+  memset(fs, 0, sizeof *fs);
+  fs->store = store;
+  fs->code = store->code, fs->capcode = (int)(sizeof store->code / sizeof store->code[0]);
+  fs->k = store->k, fs->capk = (int)(sizeof store->k / sizeof store->k[0]);
+  fs->s = store->s, fs->caps = (int)(sizeof store->s / sizeof store->s[0]);
+  fs->temps = store->temps, fs->captemps = (int)(sizeof store->temps / sizeof store->temps[0]);
+}
 
 void molK_fini(mol_fs *fs) {
-  free(fs->code), free(fs->k), free(fs->s), free(fs->temps), free(fs->tpairs);
+  const mol_fs_store *st = fs->store;
+  if (fs->code != st->code) free(fs->code);
+  if (fs->k != st->k) free(fs->k);
+  if (fs->s != (const char **)st->s) free(fs->s);
+  if (fs->temps != (const char **)st->temps) free(fs->temps);
+  free(fs->tpairs);
   memset(fs, 0, sizeof *fs);
 }
 
-/* Makes room for one more element of an array; false when out of memory or over `limit`. */
-static bool grow(void **arr, int *cap, int count, size_t elem, int limit) {
+/* Makes room for one more element of an array that starts in `first` (not heap memory);
+ * false when out of memory or over `limit`. */
+static bool grow(void **arr, int *cap, int count, size_t elem, int limit, const void *first) {
   if (count < *cap) return true;
   if (count >= limit) return false;
   int ncap = *cap ? *cap * 2 : 64;
   if (ncap > limit) ncap = limit;
-  void *n = realloc(*arr, (size_t)ncap * elem);
+  void *n;
+  if (*arr == first) {
+    n = malloc((size_t)ncap * elem);
+    if (n && count) memcpy(n, *arr, (size_t)count * elem);
+  } else {
+    n = realloc(*arr, (size_t)ncap * elem);
+  }
   if (!n) return false;
   *arr = n, *cap = ncap;
   return true;
 }
 
 int molK_word(mol_fs *fs, uint32_t w) {
-  if (!grow((void **)&fs->code, &fs->capcode, fs->ncode, sizeof *fs->code, MOL_MAX_CODE)) return -1;
+  if (!grow((void **)&fs->code, &fs->capcode, fs->ncode, sizeof *fs->code, MOL_MAX_CODE, fs->store->code)) return -1;
   fs->code[fs->ncode] = w;
   return fs->ncode++;
 }
@@ -57,7 +76,7 @@ int molK_numk(mol_fs *fs, float x) {
     memcpy(&b, &fs->k[i], sizeof b);
     if (b == bits) return i;
   }
-  if (!grow((void **)&fs->k, &fs->capk, fs->nk, sizeof *fs->k, MOL_ARG_MAX)) return -1;
+  if (!grow((void **)&fs->k, &fs->capk, fs->nk, sizeof *fs->k, MOL_ARG_MAX, fs->store->k)) return -1;
   fs->k[fs->nk] = x;
   return fs->nk++;
 }
@@ -65,7 +84,7 @@ int molK_numk(mol_fs *fs, float x) {
 int molK_strk(mol_fs *fs, const char *interned) {
   for (int i = 0; i < fs->ns; i++)
     if (fs->s[i] == interned) return i;
-  if (!grow((void **)&fs->s, &fs->caps, fs->ns, sizeof *fs->s, MOL_ARG_MAX)) return -1;
+  if (!grow((void **)&fs->s, &fs->caps, fs->ns, sizeof *fs->s, MOL_ARG_MAX, fs->store->s)) return -1;
   fs->s[fs->ns] = interned;
   return fs->ns++;
 }
@@ -73,7 +92,8 @@ int molK_strk(mol_fs *fs, const char *interned) {
 int molK_temp(mol_fs *fs, const char *interned) {
   for (int i = 0; i < fs->ntemps; i++)
     if (fs->temps[i] == interned) return i;
-  if (!grow((void **)&fs->temps, &fs->captemps, fs->ntemps, sizeof *fs->temps, MOL_MAX_TEMPS)) return -1;
+  if (!grow((void **)&fs->temps, &fs->captemps, fs->ntemps, sizeof *fs->temps, MOL_MAX_TEMPS, fs->store->temps))
+    return -1;
   fs->temps[fs->ntemps] = interned;
   return fs->ntemps++;
 }

@@ -139,12 +139,22 @@ typedef struct mol_fs {
   int ntp, captp;
   int sp, max_sp;         /* value-stack height now and at most */
   bool side_effects;
+  const struct mol_fs_store *store; /* first buffers (caller's stack); grown onto the heap */
 } mol_fs;
+
+/* Initial buffers of a compilation, big enough for nearly every real expression, so that
+ * compiling one does not call malloc. */
+typedef struct mol_fs_store {
+  uint32_t code[512];
+  float k[128];
+  const char *s[64];
+  const char *temps[64];
+} mol_fs_store;
 
 #define MOL_MAX_TEMPS 256
 #define MOL_NO_JUMP (-1)
 
-void molK_init(mol_fs *fs);
+void molK_init(mol_fs *fs, mol_fs_store *store);
 void molK_fini(mol_fs *fs);
 /* Appends an instruction; `delta` is its effect on the stack height. Returns its pc, or -1
  * when the program would exceed MOL_MAX_CODE (or memory ran out). */

@@ -38,7 +38,9 @@ const int mol_math_nfns = (int)(sizeof mol_math_fns / sizeof mol_math_fns[0]);
 
 int molM_find(const char *name, size_t len) {
   for (int i = 0; i < mol_math_nfns; i++)
-    if (strncmp(mol_math_fns[i].name, name, len) == 0 && mol_math_fns[i].name[len] == '\0') return i;
+    if (mol_math_fns[i].name[0] == name[0] && strncmp(mol_math_fns[i].name, name, len) == 0 &&
+        mol_math_fns[i].name[len] == '\0')
+      return i;
   return -1;
 }
 

@@ -222,6 +222,7 @@ typedef enum nspace { NS_QUERY, NS_VARIABLE, NS_TEMP, NS_CONTEXT, NS_MATH, NS_GE
 
 static const char *const ns_names[] = {"query", "variable", "temp", "context", "math", "geometry",
                                        "texture", "material", "array"}; /* ORDER nspace */
+static const uint8_t ns_lens[] = {5, 8, 4, 7, 4, 8, 7, 8, 5}; /* ORDER nspace */
 
 /* Canonicalises the current name token into buf; returns its namespace. */
 static nspace canonical(mol_parser *P, const mol_token *t, char *buf, size_t *outlen) {
@@ -234,7 +235,7 @@ static nspace canonical(mol_parser *P, const mol_token *t, char *buf, size_t *ou
   if (!dot) return NS_NONE;
   size_t fl = (size_t)(dot - buf);
   for (int i = 0; i < NS_NONE; i++)
-    if (strlen(ns_names[i]) == fl && memcmp(ns_names[i], buf, fl) == 0) return (nspace)i;
+    if (ns_lens[i] == fl && ns_names[i][0] == buf[0] && memcmp(ns_names[i], buf, fl) == 0) return (nspace)i;
   error_at(P, MOL_E_SYNTAX, t->pos, "unknown namespace '%.*s' in '%.*s'", (int)fl, P->src + t->pos, tok_len(t),
            P->src + t->pos);
 }
@@ -894,14 +895,17 @@ static int protected_parse(mol_parser *P) {
 mol_program *mol_compile(mol_symtab *syms, mr_arena *arena, const char *src, size_t len,
                          const mol_origin *origin, mr_diags *diags) {
   if (!syms || !arena || (!src && len)) return NULL;
-  mol_parser *P = calloc(1, sizeof *P);
-  if (!P) return NULL;
+  /* the parser lives in this frame (setjmp is in protected_parse, so nothing here is indeterminate) */
+  mol_parser parser;
+  mol_fs_store store;
+  mol_parser *P = &parser;
+  memset(P, 0, sizeof *P);
   P->syms = syms;
   P->src = src ? src : "";
   P->len = len;
   P->origin = origin;
   P->diags = diags;
-  molK_init(&P->fs);
+  molK_init(&P->fs, &store);
   molX_init(&P->lex, P->src, len);
   mol_program *prog = NULL;
   if (len > MOL_MAX_LENGTH) {
@@ -919,6 +923,5 @@ mol_program *mol_compile(mol_symtab *syms, mr_arena *arena, const char *src, siz
     }
   }
   molK_fini(&P->fs);
-  free(P);
   return prog;
 }
