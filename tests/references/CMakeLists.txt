@@ -15,3 +15,8 @@ endforeach()
 add_test(NAME references.selftest
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/selftest.sh $<TARGET_FILE:mobrender> ${CMAKE_SOURCE_DIR})
 set_tests_properties(references.selftest PROPERTIES LABELS references SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# The real cases must be able to fail: can_fail.sh renders some with one deliberate change.
+add_test(NAME references.can_fail
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/can_fail.sh $<TARGET_FILE:mobrender> ${CMAKE_SOURCE_DIR})
+set_tests_properties(references.can_fail PROPERTIES LABELS references TIMEOUT 900)
