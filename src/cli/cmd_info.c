@@ -15,7 +15,7 @@
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: mobrender info --pack DIR [--pack DIR…] [--entity ID] [--brief]\n"
+          "usage: mobrender info --pack DIR [--pack DIR…] [--entity ID] [--brief] [--textures]\n"
           "\n"
           "Without --entity: the identifiers the pack stack provides (client entities, attachables,\n"
           "geometries, animations, animation controllers, render controllers) with counts, and every\n"
@@ -27,6 +27,7 @@ static void usage(FILE *f) {
           "  --pack DIR     a resource pack folder (repeatable; later packs override earlier ones)\n"
           "  --entity ID    describe one client entity or attachable, e.g. minecraft:pig\n"
           "  --brief        counts only, no identifier lists\n"
+          "  --textures     also decode every entity's textures (reports missing and broken files)\n"
           "  --help         this text\n"
           "exit codes: 0 ok, 2 usage, 3 input error (a pack cannot be opened, errors in files,\n"
           "            unknown entity)\n");
@@ -124,15 +125,16 @@ int cmd_info(cli_ctx *ctx, int argc, char **argv) {
   static const struct option opts[] = {{"pack", required_argument, NULL, 'p'},
                                        {"entity", required_argument, NULL, 'e'},
                                        {"brief", no_argument, NULL, 'b'},
+                                       {"textures", no_argument, NULL, 't'},
                                        {"help", no_argument, NULL, 'h'},
                                        {NULL, 0, NULL, 0}};
   const char *packs[CLI_MAX_PACKS];
   int n_packs = 0;
   const char *entity = NULL;
-  bool brief = false;
+  bool brief = false, textures = false;
   opterr = 0;
   int c;
-  while ((c = getopt_long(argc, argv, ":p:e:bh", opts, NULL)) != -1) {
+  while ((c = getopt_long(argc, argv, ":p:e:bth", opts, NULL)) != -1) {
     switch (c) {
     case 'p':
       if (n_packs == CLI_MAX_PACKS) return cli_usage_error(ctx, "info", "more than %d packs", CLI_MAX_PACKS);
@@ -140,6 +142,7 @@ int cmd_info(cli_ctx *ctx, int argc, char **argv) {
       break;
     case 'e': entity = optarg; break;
     case 'b': brief = true; break;
+    case 't': textures = true; break;
     case 'h': usage(stdout); return MR_EXIT_OK;
     case ':': return cli_usage_error(ctx, "info", "option '%s' needs an argument", argv[optind - 1]);
     default: return cli_usage_error(ctx, "info", "unknown option '%s'", argv[optind - 1]);
@@ -197,6 +200,14 @@ int cmd_info(cli_ctx *ctx, int argc, char **argv) {
     if (!brief)
       for (int i = 0; i < scn_pack_render_controller_count(p); i++)
         printf("  %s  (%s)\n", scn_pack_render_controller_at(p, i)->identifier, scn_pack_render_controller_at(p, i)->file);
+    if (textures) {
+      int refs = 0, ph = 0;
+      for (int i = 0; i < n; i++) {
+        ph += scn_pack_load_textures(p, scn_pack_entity_at(p, i), &ctx->diags);
+        refs += scn_pack_entity_at(p, i)->n_textures;
+      }
+      printf("texture references: %d, placeholders: %d\n", refs, ph);
+    }
     printf("diagnostics: %d note%s, %d warning%s, %d error%s\n", ctx->diags.n_notes, ctx->diags.n_notes == 1 ? "" : "s",
            ctx->diags.n_warnings, ctx->diags.n_warnings == 1 ? "" : "s", ctx->diags.n_errors,
            ctx->diags.n_errors == 1 ? "" : "s");

@@ -403,7 +403,7 @@ scn_pack *scn_pack_open(const char *const *dirs, int n_dirs, mr_diags *diags) {
     for (int kd = 0; kd < K_KINDS; kd++) {
       file_list fl = {0};
       walk(p, p->roots[k], kind_dir[kd], 0, &fl);
-      qsort(fl.rel, (size_t)fl.n, sizeof *fl.rel, str_cmp); /* deterministic: sorted relative paths */
+      if (fl.n > 1) qsort(fl.rel, (size_t)fl.n, sizeof *fl.rel, str_cmp); /* deterministic: sorted relative paths */
       for (int f = 0; f < fl.n; f++) {
         load_file(p, k, (kind)kd, fl.rel[f]);
         free(fl.rel[f]);
