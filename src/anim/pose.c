@@ -131,38 +131,39 @@ void anim_pose_eval(anim_instance *I, int slot, const geo_model *g, anim_acc *ac
   I->ev.geo = saved_geo;
 }
 
-/* local = T(P+Δ) · R(θ) · S · T(−P), all in B space (§3.8). */
+/* local = T(P+Δ) · R(θ) · S · T(−P), all in B space (§3.8), R = Rz·Ry·Rx. Written out: the
+ * columns of R·S, and the translation P + Δ − R·S·P (no 4×4 products per bone). */
 static void local_matrix(const geo_bone *b, const anim_acc *a, const float *parent_world, mat4 out) {
   float P[3], D[3], th[3];
   geo_bone_pivot_b(b, P);
   geo_point_to_b(a->pos, D);
   geo_rotation_to_b(a->rot, th);
-  mat4 R;
-  glm_mat4_identity(R);
-  glm_rotate_z(R, glm_rad(th[2]), R);
-  glm_rotate_y(R, glm_rad(th[1]), R);
-  glm_rotate_x(R, glm_rad(th[0]), R);
+  float ca = cosf(glm_rad(th[0])), sa = sinf(glm_rad(th[0]));
+  float cb = cosf(glm_rad(th[1])), sb = sinf(glm_rad(th[1]));
+  float cc = cosf(glm_rad(th[2])), sc = sinf(glm_rad(th[2]));
+  mat4 R = {{cc * cb, sc * cb, -sb, 0.0f},
+            {-sc * ca + cc * sb * sa, cc * ca + sc * sb * sa, cb * sa, 0.0f},
+            {sc * sa + cc * sb * ca, -cc * sa + sc * sb * ca, cb * ca, 0.0f},
+            {0.0f, 0.0f, 0.0f, 1.0f}};
   if (a->rel_entity && parent_world) {
     /* relative_to entity: R_parentworld⁻¹ · R(θ) (§4.5), rotation part orthonormalised */
-    mat4 PR;
-    glm_mat4_identity(PR);
+    mat4 PT;
+    glm_mat4_identity(PT);
     for (int c = 0; c < 3; c++) {
       vec3 col = {parent_world[c * 4 + 0], parent_world[c * 4 + 1], parent_world[c * 4 + 2]};
       float len = glm_vec3_norm(col);
       if (len > 0.0f) glm_vec3_scale(col, 1.0f / len, col);
-      for (int r = 0; r < 3; r++) PR[c][r] = col[r];
+      for (int r = 0; r < 3; r++) PT[r][c] = col[r]; /* transpose = inverse */
     }
-    mat4 PT;
-    glm_mat4_transpose_to(PR, PT);
     glm_mat4_mul(PT, R, R);
   }
-  vec3 t = {P[0] + D[0], P[1] + D[1], P[2] + D[2]};
-  glm_translate_make(out, t);
-  glm_mat4_mul(out, R, out);
-  vec3 s = {a->scl[0], a->scl[1], a->scl[2]};
-  glm_scale(out, s);
-  vec3 mp = {-P[0], -P[1], -P[2]};
-  glm_translate(out, mp);
+  for (int c = 0; c < 3; c++)
+    for (int r = 0; r < 3; r++) out[c][r] = R[c][r] * a->scl[c];
+  for (int r = 0; r < 3; r++) {
+    out[r][3] = 0.0f;
+    out[3][r] = P[r] + D[r] - (out[0][r] * P[0] + out[1][r] * P[1] + out[2][r] * P[2]);
+  }
+  out[3][3] = 1.0f;
 }
 
 static bool mat_finite(const float *m) {

@@ -206,9 +206,10 @@ static void print_table(FILE *f, const scn_entity *E, const anim_frame *fr, floa
 
 /* ---- hidden benchmark driver (scripts/bench-anim) -------------------------------------- */
 
+/* CPU time of this thread: the machine is shared, and wall time would measure the others too */
 static double now_us(void) {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec / 1e3;
 }
 static int cmp_double(const void *a, const void *b) {
@@ -267,6 +268,7 @@ static int pose_bench(cli_ctx *ctx, scn_pack *pack, int frames, int crowd, const
     scn_scene_entity *pls = calloc((size_t)crowd, sizeof *pls);
     char (*names)[32] = calloc((size_t)crowd, sizeof *names);
     int made = 0;
+    double tc = now_us();
     for (int i = 0; insts && pls && names && i < crowd; i++) {
       snprintf(names[i], sizeof names[i], "mob%d", i);
       pls[i].identifier = crowd_id;
@@ -280,6 +282,7 @@ static int pose_bench(cli_ctx *ctx, scn_pack *pack, int frames, int crowd, const
       insts[i] = anim_instance_create(pack, ce, &o, &quiet);
       if (insts[i]) made++;
     }
+    tc = now_us() - tc;
     int cf = frames < 100 ? frames : 100;
     double *ft = calloc((size_t)cf, sizeof *ft);
     for (int f = 0; ft && f < cf; f++) {
@@ -295,8 +298,8 @@ static int pose_bench(cli_ctx *ctx, scn_pack *pack, int frames, int crowd, const
     }
     if (ft) {
       qsort(ft, (size_t)cf, sizeof *ft, cmp_double);
-      printf("crowd %s %d\ncrowd_frame_ms_median %.3f\ncrowd_frame_ms_max %.3f\n", crowd_id, made,
-             ft[cf / 2] / 1000.0, ft[cf - 1] / 1000.0);
+      printf("crowd %s %d\ncrowd_create_ms %.3f\ncrowd_frame_ms_median %.3f\ncrowd_frame_ms_max %.3f\n", crowd_id,
+             made, tc / 1000.0, ft[cf / 2] / 1000.0, ft[cf - 1] / 1000.0);
     }
     free(ft);
     for (int i = 0; insts && i < crowd; i++) anim_instance_destroy(insts[i]);
