@@ -46,6 +46,36 @@ int molM_find(const char *name, size_t len) {
 
 #define DEG (3.14159265358979323846 / 180.0)
 
+/* sin and cos of an angle in degrees, in double precision, without libm: the angle is reduced
+ * exactly (fmod by 360, then to the nearest quadrant, |r| <= 45°) and the Taylor series to
+ * degree 15/16 is below 1e-16 there. Exact at multiples of 90° (sin 180 = 0, cos 90 = 0), the
+ * same on every platform, and several times cheaper than libm's sin(x·π/180). */
+static double sin_rad_small(double x) {
+  double x2 = x * x;
+  return x * (1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
+         x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0))))))));
+}
+static double cos_rad_small(double x) {
+  double x2 = x * x;
+  return 1.0 + x2 * (-1.0 / 2 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 +
+         x2 * (1.0 / 479001600.0 + x2 * (-1.0 / 87178291200.0 + x2 * (1.0 / 20922789888000.0))))))));
+}
+static double sincos_deg(double deg, bool want_cos) {
+  if (!isfinite(deg)) return NAN;
+  double d = deg;
+  if (fabs(d) >= 360.0) { /* exact: d is a float, 360·k an integer, the difference fits */
+    if (fabs(d) < 1e15) d -= 360.0 * (double)(long long)(d / 360.0);
+    else d = fmod(d, 360.0);
+  }
+  int q = (int)(d / 90.0 + (d >= 0.0 ? 0.5 : -0.5)); /* nearest quadrant, |d - 90q| <= 45 */
+  double r = (d - 90.0 * q) * (3.14159265358979323846 / 180.0);
+  int n = (q + (want_cos ? 1 : 0)) & 3; /* cos(x) = sin(x + 90°) */
+  double v = n == 0 ? sin_rad_small(r) : n == 1 ? cos_rad_small(r) : n == 2 ? -sin_rad_small(r) : -cos_rad_small(r);
+  return v + 0.0; /* no -0.0 */
+}
+static double sin_deg(double deg) { return sincos_deg(deg, false); }
+static double cos_deg(double deg) { return sincos_deg(deg, true); }
+
 /* Wraps degrees into [-180, 180). */
 static float min_angle(float x) {
   double d = (double)x - 360.0 * floor(((double)x + 180.0) / 360.0);
@@ -68,14 +98,14 @@ static double ease_in(int curve, double t) {
     case EASE_CUBIC: return t * t * t;
     case EASE_QUART: return t * t * t * t;
     case EASE_QUINT: return t * t * t * t * t;
-    case EASE_SINE: return 1.0 - cos(90.0 * t * DEG);
+    case EASE_SINE: return 1.0 - cos_deg(90.0 * t);
     case EASE_EXPO: return t == 0.0 ? 0.0 : pow(2.0, 10.0 * t - 10.0);
     case EASE_CIRC: return 1.0 - sqrt(1.0 - t * t);
     case EASE_BACK: return 2.70158 * t * t * t - 1.70158 * t * t;
     case EASE_ELASTIC:
       if (t == 0.0) return 0.0;
       if (t == 1.0) return 1.0;
-      return -pow(2.0, 10.0 * t - 10.0) * sin((10.0 * t - 10.75) * 120.0 * DEG);
+      return -pow(2.0, 10.0 * t - 10.0) * sin_deg((10.0 * t - 10.75) * 120.0);
     case EASE_BOUNCE: return 1.0 - out_bounce(1.0 - t);
     default: return t;
   }
@@ -102,7 +132,7 @@ float molM_call(int fn, const float *a, int *divzero) {
       float v = a[0] < a[1] ? a[1] : a[0];
       return v > a[2] ? a[2] : v;
     }
-    case FN_COS: return (float)cos(a[0] * DEG);
+    case FN_COS: return (float)cos_deg(a[0]);
     case FN_EXP: return expf(a[0]);
     case FN_FLOOR: return floorf(a[0]);
     case FN_HERMITE_BLEND: return 3.0f * a[0] * a[0] - 2.0f * a[0] * a[0] * a[0];
@@ -120,7 +150,7 @@ float molM_call(int fn, const float *a, int *divzero) {
       return fmodf(a[0], a[1]);
     case FN_POW: return powf(a[0], a[1]);
     case FN_ROUND: return roundf(a[0]);
-    case FN_SIN: return (float)sin(a[0] * DEG);
+    case FN_SIN: return (float)sin_deg(a[0]);
     case FN_SQRT: return sqrtf(a[0]);
     case FN_TRUNC: return truncf(a[0]);
     case FN_INVERSE_LERP: return a[0] == a[1] ? 0.0f : (a[2] - a[0]) / (a[1] - a[0]);
