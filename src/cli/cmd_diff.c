@@ -244,23 +244,30 @@ static void scan_frames(const frame_pattern *fp, int **frames, int *n, int *cap)
   closedir(d);
 }
 
-/* "0-3,7,10-12" → frames; false on bad syntax or more than a million frames. */
+/* "0-3,7,10-20x5" → frames (the render command's syntax); false on bad syntax or more than a
+ * million frames. */
 static bool parse_frames(const char *spec, int **frames, int *n, int *cap) {
   const char *s = spec;
   while (*s) {
     char *end;
-    long a = strtol(s, &end, 10), b;
-    if (end == s || a < 0) return false;
+    long a = strtol(s, &end, 10), b, step = 1;
+    if (end == s || a < 0 || !isdigit((unsigned char)*s)) return false;
     s = end;
     b = a;
     if (*s == '-') {
       s++;
       b = strtol(s, &end, 10);
-      if (end == s || b < a) return false;
+      if (end == s || b < a || !isdigit((unsigned char)*s)) return false;
       s = end;
+      if (*s == 'x') {
+        s++;
+        step = strtol(s, &end, 10);
+        if (end == s || step < 1 || !isdigit((unsigned char)*s)) return false;
+        s = end;
+      }
     }
-    if (b - a > 1000000 || *n + (b - a) > 1000000) return false;
-    for (long f = a; f <= b; f++) {
+    if (b - a > 1000000 || *n + (b - a) / step > 1000000) return false;
+    for (long f = a; f <= b; f += step) {
       if (*n == *cap) {
         int nc = *cap ? *cap * 2 : 64;
         int *x = realloc(*frames, sizeof(int) * (size_t)nc);
@@ -988,7 +995,7 @@ static void print_help(void) {
          "  --alpha-fail T, --alpha-failpercent P, --alpha-hardfail H\n"
          "                        alpha's own thresholds (default: the colour ones)\n"
          "inputs:\n"
-         "  --frames SPEC         frames a sequence must have, e.g. 0-23 or 1,5,9-12\n"
+         "  --frames SPEC         frames a sequence must have, e.g. 0-23, 1,5,9-12 or 0-46x2\n"
          "                        (default: every frame found on either side)\n"
          "outputs:\n"
          "  --diff-image OUT      heat-coloured |NEW-REF|: colour error left, alpha error right;\n"

@@ -110,6 +110,10 @@ cp a.png new/pig.0003.png
 expect 1 "frame expected on both sides" -- "$M" diff 'new/pig.####.png' 'ref/pig.####.png' --frames 1-4
 has "^MISSING *pig.0004.png"
 expect 0 "explicit frames" -- "$M" diff 'new/pig.%04d.png' 'ref/pig.####.png' --frames 1,2-3
+expect 1 "stepped frames" -- "$M" diff 'new/pig.####.png' 'ref/pig.####.png' --frames 1-5x2
+has "PASS *pig.0003.png"
+has "MISSING *pig.0005.png"
+hasnt "pig.0002.png"
 expect 3 "pattern matching nothing" -- "$M" diff 'new/cow.####.png' 'ref/cow.####.png'
 expect 2 "bad frames" -- "$M" diff 'new/pig.####.png' 'ref/pig.####.png' --frames 3-1
 # diff images of a sequence follow a pattern
