@@ -96,6 +96,8 @@ typedef struct rt_env {
   float *rgb;                /* w·h·3, lat-long: u = φ/2π, v = θ/π from +Y */
   float *cdf_rows;           /* h+1 marginal */
   float *cdf_cols;           /* h·(w+1) conditional */
+  int *guide_rows;           /* h: first row whose cdf interval can hold u ∈ [k/h, (k+1)/h) */
+  int *guide_cols;           /* h·w: the same per row (cut-point method: O(1) expected lookups) */
   float total;               /* integral weight (for pdf) */
   float rot_deg;
 } rt_env;

@@ -1,6 +1,7 @@
 /* rt_light — lights: lat-long environments (HDR/EXR maps through img_read, or the built-in
  * studio sky tabulated the same way) importance-sampled by luminance·sinθ; suns with an
  * angular size (uniform cone); rectangular area lights (geometry in the top scene). */
+#define _GNU_SOURCE /* sincosf */
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -34,6 +35,16 @@ static v3 latlong_dir(float u, float v) {
   return v3_make(sinf(th) * sinf(phi), cosf(th), -sinf(th) * cosf(phi));
 }
 
+/* guide[k] = the last i with cdf[i] <= k/n: a search for u starts there (cut-point method) */
+static void build_guide(const float *cdf, int n, int *guide) {
+  int i = 0;
+  for (int k = 0; k < n; k++) {
+    float t = (float)k / (float)n;
+    while (i + 1 < n && cdf[i + 1] <= t) i++;
+    guide[k] = i;
+  }
+}
+
 static bool env_build_cdf(rt_env *e) {
   int w = e->w, h = e->h;
   e->cdf_rows = calloc((size_t)h + 1, sizeof(float));
@@ -58,17 +69,19 @@ static bool env_build_cdf(rt_env *e) {
   for (int y = 1; y <= h; y++) e->cdf_rows[y] = total > 0 ? (float)(e->cdf_rows[y] / total) : (float)y / h;
   e->cdf_rows[h] = 1.0f;
   e->total = (float)total;
+  e->guide_rows = malloc(sizeof(int) * (size_t)h);
+  e->guide_cols = malloc(sizeof(int) * (size_t)h * w);
+  if (!e->guide_rows || !e->guide_cols) return false;
+  build_guide(e->cdf_rows, h, e->guide_rows);
+  for (int y = 0; y < h; y++) build_guide(&e->cdf_cols[(size_t)y * (w + 1)], w, &e->guide_cols[(size_t)y * w]);
   return true;
 }
 
-static int cdf_find(const float *cdf, int n, float u) {
-  int lo = 0, hi = n; /* find i with cdf[i] <= u < cdf[i+1] */
-  while (lo + 1 < hi) {
-    int mid = (lo + hi) / 2;
-    if (cdf[mid] <= u) lo = mid;
-    else hi = mid;
-  }
-  return lo;
+static int cdf_find(const float *cdf, const int *guide, int n, float u) {
+  int k = (int)(u * (float)n);
+  int i = guide[k < 0 ? 0 : k >= n ? n - 1 : k];
+  while (i + 1 < n && cdf[i + 1] <= u) i++;
+  return i;
 }
 
 static void env_dir_uv(v3 d, float rot, float *u, float *v) {
@@ -105,17 +118,20 @@ float rt_env_pdf(const rt_env *e, v3 dir, float rot) {
 }
 
 v3 rt_env_sample(const rt_env *e, const float u[2], float rot, v3 *dir, float *pdf) {
-  int y = cdf_find(e->cdf_rows, e->h, u[1]);
+  int y = cdf_find(e->cdf_rows, e->guide_rows, e->h, u[1]);
   float r0 = e->cdf_rows[y], r1 = e->cdf_rows[y + 1];
   float fy = r1 > r0 ? (u[1] - r0) / (r1 - r0) : 0.5f;
   const float *c = &e->cdf_cols[(size_t)y * (e->w + 1)];
-  int x = cdf_find(c, e->w, u[0]);
+  int x = cdf_find(c, &e->guide_cols[(size_t)y * e->w], e->w, u[0]);
   float fx = c[x + 1] > c[x] ? (u[0] - c[x]) / (c[x + 1] - c[x]) : 0.5f;
   fx = fminf(fmaxf(fx, 0), 0.999999f), fy = fminf(fmaxf(fy, 0), 0.999999f);
   float uu = (x + fx) / e->w, vv = (y + fy) / e->h;
-  v3 d = rt_rot_y(latlong_dir(uu, vv), rot + e->rot_deg);
-  *dir = d;
-  float st = sinf(RT_PI * vv);
+  float st, ct, sp, cp;
+  sincosf(RT_PI * vv, &st, &ct);
+  sincosf(2.0f * RT_PI * uu, &sp, &cp);
+  v3 d = v3_make(st * sp, ct, -st * cp);
+  float rr = rot + e->rot_deg;
+  *dir = rr != 0 ? rt_rot_y(d, rr) : d;
   float p = st > 1e-7f ? (r1 - r0) * (c[x + 1] - c[x]) * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st) : 0;
   *pdf = p;
   const float *px = &e->rgb[((size_t)y * e->w + x) * 3];
@@ -133,7 +149,7 @@ static bool env_load(rt_env *e, const scn_light *l, mr_diags *diags) {
     return env_build_cdf(e);
   }
   if (!l->env_map) {
-    e->w = 128, e->h = 64;
+    e->w = 64, e->h = 32; /* a smooth gradient: coarse is enough */
     e->rgb = malloc(sizeof(float) * 3 * (size_t)e->w * e->h);
     if (!e->rgb) return false;
     for (int y = 0; y < e->h; y++)
@@ -245,6 +261,8 @@ void rt_lights_destroy(rt_renderer *r) {
     free(r->lights[i].env.rgb);
     free(r->lights[i].env.cdf_rows);
     free(r->lights[i].env.cdf_cols);
+    free(r->lights[i].env.guide_rows);
+    free(r->lights[i].env.guide_cols);
   }
   free(r->lights);
   r->lights = NULL;

@@ -257,8 +257,11 @@ static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t
     if (v3_dot(n, wo) < 0) n = v3_scale(n, -1.0f);
     if (depth + 1 > o->max_depth) break;
     if (v3_maxc(sf.albedo) <= 0 && !sf.pbr) break;
-    /* next-event estimation: one light, chosen uniformly */
-    float ul = rt_sampler_1d(&s), lu[2];
+    /* next-event estimation: one light, chosen uniformly. Dimensions per vertex: (light
+     * choice, lobe choice), light position, BSDF direction; Russian roulette uses a hash */
+    float uc[2], lu[2];
+    rt_sampler_2d(&s, uc);
+    float ul = uc[0];
     rt_sampler_2d(&s, lu);
     if (nl > 0) {
       int li = (int)(ul * nl);
@@ -282,7 +285,7 @@ static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t
     /* continue the path by BSDF sampling */
     float bu[2];
     rt_sampler_2d(&s, bu);
-    float ulobe = rt_sampler_1d(&s);
+    float ulobe = uc[1];
     v3 wi, wgt;
     float pdf;
     if (!rt_bsdf_sample(&sf, n, wo, bu, ulobe, &wi, &wgt, &pdf)) break;
@@ -292,7 +295,8 @@ static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t
     dir = wi;
     if (depth + 1 >= o->rr_depth) {
       float q = fmaxf(0.05f, 1.0f - v3_maxc(beta));
-      if (rt_sampler_1d(&s) < q) break;
+      uint32_t hr = rt_hash(rt_hash_combine(s.pixel_seed ^ si, 0x7a3d0000u + (uint32_t)depth));
+      if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) break;
       beta = v3_scale(beta, 1.0f / (1.0f - q));
     }
   }
