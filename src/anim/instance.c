@@ -827,6 +827,13 @@ bool anim_instance_frame(anim_instance *I, int frame, mr_arena *frame_arena, ani
   out->frame = frame;
   out->time = I->ev.life_time;
   entity_to_world(I->placement, out->entity_to_world);
+  for (int i = 0; i < 16; i++)
+    if (!isfinite(out->entity_to_world[i])) {
+      anim_warn_once(I, 0x9e11u, ANIM_W_NONFINITE, "%s: non-finite position or yaw: placed at the origin, yaw 0",
+                     I->entity->identifier);
+      entity_to_world(NULL, out->entity_to_world);
+      break;
+    }
   float ms[3] = {1, 1, 1};
   I->ev.ctrl_node = -1;
   I->ev.anim_time = 0.0f;
