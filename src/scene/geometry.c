@@ -55,6 +55,7 @@ struct geo_set {
   mr_diags *diags;
   scn_map map; /* identifier → gd_geo */
   bool finished;
+  bool flip_mirror; /* test only */
   int n_models;
   const geo_model **models; /* sorted by identifier */
 };
@@ -67,6 +68,8 @@ geo_set *geo_set_create(mr_arena *arena, mr_diags *diags) {
   scn_map_init(&s->map);
   return s;
 }
+
+void geo_set_flip_mirror(geo_set *s) { s->flip_mirror = true; }
 
 void geo_set_destroy(geo_set *s) {
   if (!s) return;
@@ -594,11 +597,11 @@ static gd_geo *resolve(geo_set *s, gd_geo *g, int depth) {
 /* ---- final model -------------------------------------------------------------------------- */
 
 /* Box UV → six per-face rectangles (§3.7); w,h,d floored for the layout as BB does (§10.6). */
-static void expand_box_uv(geo_cube *c) {
+static void expand_box_uv(geo_cube *c, bool flip) {
   float U = c->box_uv_origin[0], V = c->box_uv_origin[1];
   float w = floorf(c->size[0]), h = floorf(c->size[1]), d = floorf(c->size[2]);
   float r[GEO_FACES][4];
-  if (!c->mirror) {
+  if (c->mirror == flip) {
     float t[GEO_FACES][4] = {
         {U + d, V + d, w, h},         /* north */
         {U + 2 * d + w, V + d, w, h}, /* south */
@@ -745,7 +748,7 @@ static geo_model *build_model(geo_set *s, gd_geo *g) {
                        cube->pivot[1], cube->pivot[2]);
       }
       if (cube->box_uv) {
-        expand_box_uv(cube);
+        expand_box_uv(cube, s->flip_mirror);
       } else {
         float w = cube->size[0], h = cube->size[1], d = cube->size[2];
         const float dims[GEO_FACES][2] = {{w, h}, {w, h}, {d, h}, {d, h}, {w, d}, {w, d}};

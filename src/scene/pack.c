@@ -366,6 +366,10 @@ static int ent_cmp(const void *a, const void *b) {
 /* ---- public -------------------------------------------------------------------------------- */
 
 scn_pack *scn_pack_open(const char *const *dirs, int n_dirs, mr_diags *diags) {
+  return scn_pack_open_ex(dirs, n_dirs, NULL, diags);
+}
+
+scn_pack *scn_pack_open_ex(const char *const *dirs, int n_dirs, const scn_pack_options *opts, mr_diags *diags) {
   scn_pack *p = calloc(1, sizeof *p);
   if (!p) return NULL;
   mr_arena_init(&p->arena, 1u << 20);
@@ -374,6 +378,7 @@ scn_pack *scn_pack_open(const char *const *dirs, int n_dirs, mr_diags *diags) {
   p->roots = calloc((size_t)(n_dirs > 0 ? n_dirs : 1), sizeof *p->roots);
   p->names = calloc((size_t)(n_dirs > 0 ? n_dirs : 1), sizeof *p->names);
   p->geos = geo_set_create(&p->arena, diags);
+  if (p->geos && opts && opts->test_flip_mirror) geo_set_flip_mirror(p->geos);
   scn_map_init(&p->anims), scn_map_init(&p->ctrls), scn_map_init(&p->rcs), scn_map_init(&p->cands);
   scn_map_init(&p->ents), scn_map_init(&p->texs);
   scn_placeholder_image(&p->placeholder, p->placeholder_px);

@@ -24,6 +24,12 @@ typedef struct scn_pack scn_pack;
  * only when nothing could be opened; problems in files are diagnostics (errors skip the
  * offending object, never the whole stack). */
 scn_pack *scn_pack_open(const char *const *dirs, int n_dirs, mr_diags *diags);
+
+/* Loading options; zero-initialised = scn_pack_open's behaviour. */
+typedef struct scn_pack_options {
+  bool test_flip_mirror; /* TEST ONLY: apply the box-UV mirror rule (§3.7) backwards */
+} scn_pack_options;
+scn_pack *scn_pack_open_ex(const char *const *dirs, int n_dirs, const scn_pack_options *opts, mr_diags *diags);
 void scn_pack_close(scn_pack *p);
 
 mol_symtab *scn_pack_symtab(const scn_pack *p);

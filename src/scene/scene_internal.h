@@ -113,6 +113,8 @@ void scn_map_sort(scn_map *m);
 typedef struct geo_set geo_set;
 geo_set *geo_set_create(mr_arena *arena, mr_diags *diags);
 void geo_set_destroy(geo_set *s);
+/* TEST ONLY: invert the box-UV mirror rule for every cube built afterwards. */
+void geo_set_flip_mirror(geo_set *s);
 /* Reads every geometry of one parsed models file (any format version). Identifiers already
  * present are replaced: by a later pack silently, within one pack with SCN_W_DUPLICATE_ID. */
 void geo_set_add(geo_set *s, scn_load *L, const cJSON *root);

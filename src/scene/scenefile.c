@@ -328,7 +328,7 @@ static void read_frames(sl *S, const cJSON *v, scn_render_settings *r) {
 }
 
 static const char *const k_render[] = {"width", "height", "spp", "max_depth", "look", "seed", "fps", "frames", "clamp",
-                                       "ground", "shadow_catcher", "exposure", NULL};
+                                       "ground", "shadow_catcher", "exposure", "test_flip_mirror", NULL};
 
 static void read_render(sl *S, const cJSON *v, scn_render_settings *r) {
   if (!cJSON_IsObject(v)) {
@@ -357,6 +357,7 @@ static void read_render(sl *S, const cJSON *v, scn_render_settings *r) {
   boolean(S, v, "ground", &r->ground);
   boolean(S, v, "shadow_catcher", &r->shadow_catcher);
   num(S, v, "exposure", &r->exposure);
+  boolean(S, v, "test_flip_mirror", &r->test_flip_mirror);
 }
 
 static const char *const k_output[] = {"pattern", "aovs", NULL};

@@ -80,6 +80,8 @@ typedef struct scn_render_settings {
   bool ground;             /* default true */
   bool shadow_catcher;     /* default true: ground transparent except for shadows */
   float exposure;          /* stops, default 0 */
+  bool test_flip_mirror;   /* TEST ONLY ("test_flip_mirror"): box-UV mirror rule inverted, so reference
+                              cases can be shown to fail; pass it on with scn_pack_open_ex */
 } scn_render_settings;
 
 typedef struct scn_output {

@@ -327,6 +327,26 @@ static void test_stack(void) {
   mr_diags_fini(&d);
 }
 
+/* The test-only switch that makes reference cases fail on purpose: the mirror rule inverted. */
+static void test_flip_mirror(void) {
+  mr_diags d;
+  mr_diags_init(&d);
+  const char *dirs[] = {PACKS "/base"};
+  scn_pack_options o = {.test_flip_mirror = true};
+  scn_pack *p = scn_pack_open_ex(dirs, 1, &o, &d), *q = scn_pack_open(dirs, 1, &d);
+  const geo_model *a = scn_pack_geometry(p, "geometry.thing"), *b = scn_pack_geometry(q, "geometry.thing");
+  CHECK(a && b);
+  if (a && b) {
+    CHECK(!a->cubes[0].mirror && !b->cubes[0].mirror);
+    CHECK(b->cubes[0].faces[GEO_NORTH].uv_size[0] == 4);  /* box UV (0,0), 4×4×4: north (4,4) size (4,4) */
+    CHECK(a->cubes[0].faces[GEO_NORTH].uv_size[0] == -4); /* flipped: (8,4) size (−4,4) */
+    CHECK(a->cubes[0].faces[GEO_NORTH].uv[0] == 8);
+  }
+  scn_pack_close(p);
+  scn_pack_close(q);
+  mr_diags_fini(&d);
+}
+
 static void test_symlinks(void) {
   char root[1024], path[1200], target[1200];
   snprintf(root, sizeof root, "%s/scene_symlink_pack", MR_BINARY_DIR);
@@ -434,6 +454,7 @@ int main(void) {
   test_patterns();
   test_base();
   test_stack();
+  test_flip_mirror();
   test_symlinks();
   test_malformed();
   return check_summary("scene.pack");

@@ -30,7 +30,7 @@ static void test_minimal(void) {
   CHECK(s.entities[0].seed != 0);
   CHECK(s.render.width == 512 && s.render.height == 512 && s.render.spp == 64 && s.render.max_depth == 6);
   CHECK(s.render.fps == 20 && s.render.frame_start == 0 && s.render.frame_end == 0 && s.render.frame_step == 1);
-  CHECK(s.render.ground && s.render.shadow_catcher && s.render.look == SCN_LOOK_PATH);
+  CHECK(s.render.ground && s.render.shadow_catcher && s.render.look == SCN_LOOK_PATH && !s.render.test_flip_mirror);
   CHECK(s.camera.auto_frame && s.camera.fov_deg == 30 && s.camera.elevation_deg == 20 && s.camera.azimuth_deg == 35);
   CHECK_NEAR(s.camera.margin, 0.08, 1e-7);
   CHECK(!s.camera.turntable && s.n_lights == 0 && s.n_outputs == 0 && s.n_packs == 0);
@@ -92,6 +92,7 @@ static void test_full(void) {
   CHECK(s.render.look == SCN_LOOK_GAME && s.render.seed == 9 && s.render.fps == 24);
   CHECK(s.render.frame_start == 0 && s.render.frame_end == 47 && s.render.frame_step == 2);
   CHECK(s.render.clamp == 10 && !s.render.ground && !s.render.shadow_catcher && s.render.exposure == -1);
+  CHECK(s.render.test_flip_mirror);
   CHECK_INT(s.n_outputs, 2);
   if (s.n_outputs == 2) {
     CHECK_STR(s.outputs[0].pattern, "out/a.####.png");
