@@ -15,7 +15,7 @@
 #include "molang.h"
 #include "render_controller.h"
 
-/* Diagnostic codes of src/scene/ (3xxx; 3001–3003 are in json.h). docs/diagnostics.md lists them. */
+/* Diagnostic codes of src/scene/ (3xxx; 3001–3003 are in json.h). docs/scene-diagnostics.md lists them. */
 enum {
   /* packs (30xx) */
   SCN_E_PACK_OPEN = 3010,      /* a pack folder cannot be opened */
@@ -24,7 +24,6 @@ enum {
   SCN_W_NO_MANIFEST = 3013,    /* a pack without manifest.json (engine version taken as 0.0.0) */
   SCN_E_LIMIT = 3014,          /* a numbered limit was exceeded (files, bones, keys...) */
   SCN_W_BAD_VERSION = 3015,    /* a version string that is not "a.b.c" */
-  SCN_N_OVERRIDE = 3016,       /* a later pack overrides an identifier (note) */
   /* geometry (31xx) */
   SCN_E_NEGATIVE_SIZE = 3101,
   SCN_W_UNKNOWN_PARENT = 3102, /* bone parent not in the geometry: the bone becomes a root */
@@ -35,7 +34,6 @@ enum {
   SCN_W_NO_TEXTURE_SIZE = 3107,
   SCN_N_CUBE_PIVOT = 3108,      /* cube rotation without pivot: the box centre is used (§3.4, §10.5) */
   SCN_W_UV_ROTATION = 3109,     /* uv_rotation not a multiple of 90 */
-  SCN_E_BAD_GEOMETRY = 3110,    /* a geometry object that is not usable (no identifier, ...) */
   SCN_W_BAD_POLY = 3111,
   SCN_W_SELF_PARENT = 3112,     /* a bone naming itself as parent: treated as a root */
   SCN_W_AXIS_FORM = 3207,       /* legacy [{"y": ...}, ...] channel form: per-axis values summed */
@@ -56,8 +54,7 @@ enum {
   SCN_E_TEXTURE_TOO_BIG = 3402, /* header announces more than the limit: refused before decoding */
   SCN_W_TEXTURE_SET = 3403,
   /* scene files (35xx) */
-  SCN_E_SCENE = 3501,
-  SCN_W_SCENE_VALUE = 3502
+  SCN_E_SCENE = 3501           /* a scene-file value that cannot be used */
 };
 
 /* A source location that outlives its document (strings in the pack arena). */
