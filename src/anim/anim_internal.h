@@ -124,7 +124,8 @@ struct anim_instance {
   anim_sim sim;
   anim_sim *checkpoints;
   int n_checkpoints, cap_checkpoints;
-  int checkpoint_interval;
+  int checkpoint_interval;         /* frames between checkpoints (doubles when thinned) */
+  bool cp_enabled;                /* set once a frame earlier than the last one was asked for */
 
   anim_op *ops;
   int n_ops, cap_ops;

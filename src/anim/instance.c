@@ -777,8 +777,37 @@ static void sim_frame(anim_instance *I, int f) {
     anim_pose_eval(I, I->primary_geo, I->ev.geo, I->acc);
 }
 
-/* Brings the simulation to frame `f`, from the best checkpoint when going backwards. */
+/* At most this many checkpoints per instance: past it, every other one is dropped and the
+ * interval doubles (memory stays bounded on long sequences; going back costs ≤ interval frames). */
+#define ANIM_MAX_CHECKPOINTS 24
+
+static void checkpoints_thin(anim_instance *I) {
+  int n = I->n_checkpoints;
+  anim_sim *old = I->checkpoints;
+  anim_sim *tmp = calloc((size_t)I->cap_checkpoints, sizeof *tmp);
+  if (!tmp) return; /* keep the old set: only slower */
+  tmp[0] = old[0];
+  int nn = 1;
+  for (int k = 1; k < n; k++) {
+    if ((k - 1) % 2 == 0) {
+      tmp[(k - 1) / 2 + 1] = old[k];
+      if ((k - 1) / 2 + 2 > nn) nn = (k - 1) / 2 + 2;
+    } else {
+      sim_free(&old[k]);
+    }
+  }
+  for (int k = n; k < I->cap_checkpoints; k++) tmp[k] = old[k]; /* never allocated, all zero */
+  free(old);
+  I->checkpoints = tmp;
+  I->n_checkpoints = nn;
+  I->checkpoint_interval *= 2;
+}
+
+/* Brings the simulation to frame `f`, from the best checkpoint when going backwards.
+ * Checkpoints are kept only once the instance has been asked for an earlier frame than the
+ * last one: a sequence rendered in order costs no memory for them. */
 static void simulate_to(anim_instance *I, int f) {
+  if (I->sim.frame > f) I->cp_enabled = true;
   int iv = I->checkpoint_interval;
   /* checkpoint k ≥ 1 holds the state after frame (k−1)·iv; take one strictly before f, so
    * frame f itself is simulated and its contribution list exists */
@@ -791,7 +820,13 @@ static void simulate_to(anim_instance *I, int f) {
   }
   while (I->sim.frame < f) {
     sim_frame(I, I->sim.frame + 1);
-    if (I->sim.frame % iv == 0) checkpoint_save(I, I->sim.frame / iv + 1);
+    if (!I->cp_enabled || I->sim.frame % iv != 0) continue;
+    if (I->sim.frame / iv + 1 >= ANIM_MAX_CHECKPOINTS) {
+      checkpoints_thin(I);
+      iv = I->checkpoint_interval;
+      if (I->sim.frame % iv != 0) continue;
+    }
+    checkpoint_save(I, I->sim.frame / iv + 1);
   }
 }
 

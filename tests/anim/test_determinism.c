@@ -100,6 +100,35 @@ int main(void) {
   }
   CHECK_INT(mismatches, 0);
   fx_run_end(&ra);
+  /* long random access: checkpoints are thinned past their cap (the interval doubles); the
+   * bytes must not change */
+  {
+    int far[] = {2000, 10, 1500, 700, 1999, 0, 1234, 1235, 40};
+    int nf = (int)(sizeof far / sizeof far[0]);
+    static float want[9][3][25];
+    fx_run sq;
+    CHECK(fx_run_begin(&F, &sq, e, &pl, 24));
+    for (int f = 0; f <= 2000; f++) {
+      fx_frame_bone(&sq, f, 0, &F);
+      for (int i = 0; i < nf; i++)
+        if (far[i] == f) snap(&sq.fr, want[i]);
+    }
+    fx_run_end(&sq);
+    fx_run jr;
+    CHECK(fx_run_begin(&F, &jr, e, &pl, 24));
+    int bad = 0;
+    for (int rep = 0; rep < 2; rep++)
+      for (int i = 0; i < nf; i++) {
+        fx_frame_bone(&jr, far[i], 0, &F);
+        float s[3][25];
+        snap(&jr.fr, s);
+        if (memcmp(s, want[i], sizeof s) != 0) bad++, fprintf(stderr, "frame %d (long jumps) differs\n", far[i]);
+      }
+    CHECK_INT(bad, 0);
+    CHECK(jr.inst->n_checkpoints <= 24);
+    CHECK(jr.inst->checkpoint_interval > 32); /* thinned */
+    fx_run_end(&jr);
+  }
   /* the sequence really moves (the test could not pass with a constant pose) */
   CHECK(memcmp(seq[10], seq[70], sizeof seq[10]) != 0);
   CHECK(F.diags.n_errors == 0);
