@@ -670,6 +670,8 @@ static int run_bench(cli_ctx *ctx, const char *cases_path, env *e, int runs) {
   double *ct = calloc((size_t)runs, sizeof *ct);
   mol_program **progs = calloc((size_t)n, sizeof *progs);
   enum { COMPILE_REPS = 5 }; /* corpus compiles per run: a run of a few ms is too noisy */
+  /* warm-up, unmeasured (the JS side discards its first run too): names interned, arena grown */
+  for (int i = 0; i < n; i++) progs[i] = mol_compile(ev.syms, &arena, cases[i].expr, cases[i].len, NULL, &d);
   for (int r = 0; r < runs; r++) {
     double t0 = now_s();
     for (int rep = 0; rep < COMPILE_REPS; rep++) {
@@ -697,7 +699,7 @@ static int run_bench(cli_ctx *ctx, const char *cases_path, env *e, int runs) {
   int passes = 200;
   double *et = calloc((size_t)runs, sizeof *et);
   volatile float sink = 0.0f;
-  for (int r = 0; r < runs; r++) {
+  for (int r = -1; r < runs; r++) { /* run -1 warms caches and branch predictors */
     double t0 = now_s();
     for (int c0 = 0; c0 < n; c0 += BENCH_CHUNK) {
       int c1 = c0 + BENCH_CHUNK < n ? c0 + BENCH_CHUNK : n;
@@ -709,7 +711,7 @@ static int run_bench(cli_ctx *ctx, const char *cases_path, env *e, int runs) {
           sink += mol_eval(progs[i], &cs.ctx).num;
         }
     }
-    et[r] = now_s() - t0;
+    if (r >= 0) et[r] = now_s() - t0;
   }
   (void)sink;
   qsort(ct, (size_t)runs, sizeof *ct, cmp_double);
