@@ -47,7 +47,8 @@ typedef struct img_meta {
 /* Details: EXR compression is one of none rle zips zip piz pxr24 b44 b44a dwaa dwab.
  * `meta` may be NULL; it becomes the EXR header attributes mobrender:frame (int),
  * mobrender:time (float), mobrender:spp (int), mobrender:seed (unsigned), mobrender:scene_hash,
- * mobrender:look and Software (strings); PNGs carry the same as text chunks. PNG: RGB is
+ * mobrender:look and Software (strings); PNGs carry the same as text chunks. No wall-clock
+ * date is written: the same pixels and metadata give byte-identical files. PNG: RGB is
  * sRGB-encoded, alpha stays linear coverage, values are clamped to 0..1 and rounded to 8 bits.
  * The main layer is the one named "" (or NULL), else the first one. Other
  * extensions are refused (case-insensitive .exr / .png only). Atomic: the file

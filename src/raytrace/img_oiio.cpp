@@ -172,6 +172,9 @@ bool write_exr(const char *path, int w, int h, const img_layer *layers, int n_la
   }
   if (!any_float) spec.channelformats.clear(); // all half: the plain format says it
   spec.attribute("compression", comp);
+  // OIIO's EXR writer stamps the wall clock (capDate) when DateTime is absent; an empty one
+  // suppresses it, so the same frame gives byte-identical files (threads, farm shards).
+  spec.attribute("DateTime", "");
   put_meta(spec, meta, false);
 
   std::vector<float> px((size_t)w * h * total);

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "check.h"
@@ -117,6 +118,26 @@ static void test_exr_round_trip(void) {
   CHECK_STR(info.software, "mobrender 0.1.0");
   CHECK_STR(info.look, "path");
 
+  /* no wall-clock date in the header (OIIO would stamp capDate "YYYY:MM:DD hh:mm:ss"), so
+   * renders of the same frame are byte-identical */
+  {
+    FILE *f = fopen(p, "rb");
+    static char bytes[1 << 16];
+    size_t n = f ? fread(bytes, 1, sizeof bytes, f) : 0;
+    if (f) fclose(f);
+    CHECK(n > 100);
+    char year[2][8];
+    time_t now = time(NULL);
+    struct tm lt, gt;
+    localtime_r(&now, &lt);
+    gmtime_r(&now, &gt);
+    strftime(year[0], sizeof year[0], "%Y:", &lt);
+    strftime(year[1], sizeof year[1], "%Y:", &gt);
+    bool has_date = false;
+    for (size_t i = 0; i + 5 <= n; i++)
+      if (memcmp(bytes + i, year[0], 5) == 0 || memcmp(bytes + i, year[1], 5) == 0) has_date = true;
+    CHECK_MSG(!has_date, "a date (%s) is in the EXR header", year[0]);
+  }
   /* another compression, and a main layer alone without metadata */
   const char *p2 = path_in("piz.exr");
   CHECK_MSG(img_write(p2, W, H, layers, 1, NULL, "piz", err, sizeof err), "piz: %s", err);
