@@ -11,8 +11,10 @@ T="$(mktemp -d "${TMPDIR:-/tmp}/mr-refs-canfail.XXXXXX")"
 trap 'rm -rf "$T"' EXIT
 cat > "$T/wrap" <<'EOF'
 #!/usr/bin/env bash
-# the real renderer with $BREAK_ARGS appended
-exec "$REAL_MOBRENDER" "$@" $BREAK_ARGS
+# the real renderer with $BREAK_ARGS appended, and the scene replaced by $BREAK_SCENE if set
+args=("$@")
+[ -n "${BREAK_SCENE:-}" ] && args[1]="$BREAK_SCENE"
+exec "$REAL_MOBRENDER" "${args[@]}" $BREAK_ARGS
 EOF
 export REAL_MOBRENDER="$M" MR_REFERENCE_RENDER="bash $T/wrap"
 passed=0 failed=0
@@ -34,5 +36,21 @@ uv_probe_game|--size 160x128 --look normal|UV-mapped texture replaced by normals
 lantern_path|--exposure 0.5|path-traced brightness off by 0.5 stop
 pup_turntable|--seed 8|another sampling pattern at 16 spp is beyond the loose profile
 EOF
+# The renderer's test-only switch (issue 7): the box-UV mirror rule applied backwards
+# ("render": {"test_flip_mirror": true}, docs/scene-format.md) must fail the UV case.
+if grep -q scn_pack_open_ex "$SRC/src/cli/cmd_render.c" 2>/dev/null; then
+  sed -e "s#\"\.\./packs/zoo\"#\"$SRC/scenes/packs/zoo\"#" -e 's#"render": {#"render": { "test_flip_mirror": true,#' \
+    "$SRC/scenes/zoo/uv_probe.json" > "$T/uv_probe_flipped.json"
+  BREAK_SCENE="$T/uv_probe_flipped.json" BREAK_ARGS="" \
+    bash "$SRC/scripts/run-reference-case" "$M" "$refs/uv_probe_game" "$T/mirror" >"$T/mirror.log" 2>&1
+  if grep -q "FAILED (diff exit 1)" "$T/mirror.log"; then
+    passed=$((passed + 1)); echo "ok: uv_probe_game fails with test_flip_mirror (box-UV mirror rule inverted)"
+  else
+    failed=$((failed + 1)); echo "FAILED: uv_probe_game did not fail with test_flip_mirror" >&2
+    sed 's/^/    /' "$T/mirror.log" >&2
+  fi
+else
+  echo "pending: cmd_render.c does not pass render.test_flip_mirror to the pack yet (scn_pack_open_ex)"
+fi
 echo "references.can_fail: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
