@@ -171,7 +171,7 @@ rt_renderer *rt_renderer_create(const rt_options *opts, const scn_light *lights,
              o.height);
     bad = true;
   }
-  if (o.look == RT_LOOK_PATH && (o.spp < 1 || o.spp > 1 << 20)) {
+  if (o.spp < 1 || o.spp > 1 << 20) { /* also for the game look: a bad number is bad input */
     mr_error(diags, RT_E_OPTIONS, NULL, "samples per pixel %d is impossible (1..1048576)", o.spp);
     bad = true;
   }

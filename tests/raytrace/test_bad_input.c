@@ -29,10 +29,14 @@ int main(void) {
     CHECK_INT(errors_with(&d, RT_E_OPTIONS), 1);
     rt_renderer_destroy(r);
   }
-  /* spp is irrelevant to the game look */
+  /* spp 0 is refused in the game look too (the number is wrong whatever the look) */
   rt_options_defaults(&o);
   o.width = o.height = 8, o.spp = 0, o.look = RT_LOOK_GAME;
   rt_renderer *g = rt_renderer_create(&o, NULL, 0, &d);
+  CHECK(g == NULL);
+  rt_renderer_destroy(g);
+  o.spp = 1;
+  g = rt_renderer_create(&o, NULL, 0, &d);
   CHECK(g != NULL);
   rt_renderer_destroy(g);
 
@@ -70,6 +74,12 @@ int main(void) {
     CHECK_INT(errors_with(&d, RT_E_OUTPUT), 1);
     CHECK(access("ro_out/frame.0001.png", F_OK) != 0);
   }
+  FILE *nf = fopen("plain_file", "w");
+  fclose(nf);
+  mr_diags_clear(&d);
+  CHECK(!rt_film_write(&film, "plain_file/frame.png", 1, 0, 1, 0, NULL, "game", &d)); /* even as root */
+  CHECK_INT(errors_with(&d, RT_E_OUTPUT), 1);
+  remove("plain_file");
   mr_diags_clear(&d);
   CHECK(!rt_film_write(&film, "no_such_dir/x/frame.exr", 1, 0, 1, 0, NULL, "path", &d));
   CHECK_INT(errors_with(&d, RT_E_OUTPUT), 1);
