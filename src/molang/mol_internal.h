@@ -95,6 +95,10 @@ struct mol_program {
  * or -1 when the copy is degenerate (dst inside src or the reverse): then only the value is copied. */
 int molS_copy_pair(mol_symtab *s, int dst, int src);
 const mol_copy_pair *molS_pair(const mol_symtab *s, int index);
+/* mol_symtab_variable/query/context for a name of known length (canonical[n] must be '\0'). */
+int molS_variable_n(mol_symtab *s, const char *canonical, size_t n);
+int molS_query_n(mol_symtab *s, const char *canonical, size_t n);
+int molS_context_n(mol_symtab *s, const char *canonical, size_t n);
 int molS_pair_count(const mol_symtab *s);
 
 /* ---- lexer (mol_lex.c) ----------------------------------------------------------------- */

@@ -14,8 +14,10 @@ void molX_init(mol_lexer *x, const char *src, size_t len) {
   x->error = NULL;
 }
 
-static bool is_name_start(int c) { return isalpha(c) || c == '_'; }
-static bool is_name_char(int c) { return isalnum(c) || c == '_'; }
+/* ASCII classes, independent of the C locale */
+static inline bool is_digit(int c) { return c >= '0' && c <= '9'; }
+static inline bool is_name_start(int c) { return ((c | 0x20) >= 'a' && (c | 0x20) <= 'z') || c == '_'; }
+static inline bool is_name_char(int c) { return is_name_start(c) || is_digit(c); }
 
 static mol_token tok(mol_tok t, size_t pos, size_t len) {
   mol_token k = {t, pos, len, 0.0f};
@@ -26,10 +28,10 @@ static mol_token tok(mol_tok t, size_t pos, size_t len) {
 static mol_token read_number(mol_lexer *x, size_t start) {
   const char *s = x->src;
   size_t p = start;
-  while (p < x->len && isdigit((unsigned char)s[p])) p++;
+  while (p < x->len && is_digit((unsigned char)s[p])) p++;
   if (p < x->len && s[p] == '.') {
     p++;
-    while (p < x->len && isdigit((unsigned char)s[p])) p++;
+    while (p < x->len && is_digit((unsigned char)s[p])) p++;
   }
   size_t digits_end = p;
   if (p < x->len && (s[p] == 'f' || s[p] == 'F') && !(p + 1 < x->len && is_name_char((unsigned char)s[p + 1]))) p++;
@@ -58,7 +60,7 @@ mol_token molX_next(mol_lexer *x) {
   if (p >= x->len) return tok(TK_EOF, p, 0);
   int c = (unsigned char)s[p];
   int c1 = p + 1 < x->len ? (unsigned char)s[p + 1] : 0;
-  if (isdigit(c) || (c == '.' && isdigit(c1))) return read_number(x, p);
+  if (is_digit(c) || (c == '.' && is_digit(c1))) return read_number(x, p);
   if (is_name_start(c)) {
     size_t q = p;
     for (;;) {

@@ -49,9 +49,12 @@ typedef struct mol_parser {
   mol_fs fs;
   int depth;
   loopctx *loop;
-  uint32_t site_seed;       /* hash of the source, for random call sites */
+  uint32_t site_seed;       /* hash of the source, for random call sites (computed when first needed) */
+  bool site_seed_done;
   jmp_buf jb;
 } mol_parser;
+
+static uint32_t hash_source(const char *s, size_t n);
 
 /* ---- errors ------------------------------------------------------------------------- */
 
@@ -231,7 +234,7 @@ static nspace canonical(mol_parser *P, const mol_token *t, char *buf, size_t *ou
   int n = mol_canonical_name(P->src + t->pos, t->len, buf, MOL_MAX_NAME + 16);
   if (n < 0 || n > MOL_MAX_NAME) error_at(P, MOL_E_SYNTAX, t->pos, "name too long (limit is %d)", MOL_MAX_NAME);
   *outlen = (size_t)n;
-  const char *dot = strchr(buf, '.');
+  const char *dot = memchr(buf, '.', (size_t)n);
   if (!dot) return NS_NONE;
   size_t fl = (size_t)(dot - buf);
   for (int i = 0; i < NS_NONE; i++)
@@ -326,6 +329,7 @@ static void math_call(mol_parser *P, expdesc *e, const char *fname, size_t flen,
   }
   if (f->kind == MOL_FN_RANDOM) {
     emit(P, OP_RANDOM, fn, 1 - n);
+    if (!P->site_seed_done) P->site_seed = hash_source(P->src, P->len), P->site_seed_done = true;
     emit_word(P, P->site_seed ^ ((uint32_t)P->fs.ncode * 2654435761u));
   } else {
     emit(P, OP_MATH, fn, 1 - n);
@@ -341,7 +345,7 @@ static void query(mol_parser *P, expdesc *e, const char *canon, size_t clen, siz
   char qname[MOL_MAX_NAME + 16];
   memcpy(qname, canon, qlen);
   qname[qlen] = '\0';
-  int id = mol_symtab_query(P->syms, qname);
+  int id = molS_query_n(P->syms, qname, qlen);
   if (id < 0) error_at(P, MOL_E_TOO_BIG, pos, "out of memory");
   const char *member = dot2 ? intern(P, dot2 + 1, clen - qlen - 1) : NULL;
   int nargs = 0;
@@ -463,20 +467,20 @@ static void name_exp(mol_parser *P, expdesc *e) {
   size_t n;
   nspace ns = canonical(P, &t, buf, &n);
   next(P);
-  size_t plen = ns == NS_NONE ? 0 : strlen(ns_names[ns]) + 1;
+  size_t plen = ns == NS_NONE ? 0 : (size_t)ns_lens[ns] + 1;
   switch (ns) {
     case NS_NONE: error_at(P, MOL_E_SYNTAX, t.pos, "unknown name '%.*s'", tok_len(&t), P->src + t.pos);
     case NS_MATH: return math_call(P, e, buf + plen, n - plen, t.pos);
     case NS_QUERY: return query(P, e, buf, n, t.pos);
     case NS_VARIABLE: {
-      int id = mol_symtab_variable(P->syms, buf);
+      int id = molS_variable_n(P->syms, buf, n);
       if (id < 0) error_at(P, MOL_E_TOO_BIG, t.pos, "out of memory");
       init_exp(e, E_LOAD, t.pos);
       e->op = OP_LOADV, e->arg = id, e->name = true;
       return;
     }
     case NS_CONTEXT: {
-      int id = mol_symtab_context(P->syms, buf);
+      int id = molS_context_n(P->syms, buf, n);
       if (id < 0) error_at(P, MOL_E_TOO_BIG, t.pos, "out of memory");
       init_exp(e, E_LOAD, t.pos);
       e->op = OP_LOADC, e->arg = id, e->name = true;
@@ -912,7 +916,6 @@ mol_program *mol_compile(mol_symtab *syms, mr_arena *arena, const char *src, siz
     if (setjmp(P->jb) == 0)
       error_at(P, MOL_E_TOO_LONG, 0, "expression too long (%zu bytes, limit is %d)", len, MOL_MAX_LENGTH);
   } else {
-    P->site_seed = hash_source(P->src, len);
     if (protected_parse(P) == 0) {
       prog = molK_finish(&P->fs, syms, arena, P->src, len);
       if (!prog && diags) {

@@ -175,8 +175,11 @@ static bool var_is_within(const mol_symtab *s, int id, int ancestor) {
 }
 
 int mol_symtab_variable(mol_symtab *s, const char *canonical) {
+  return molS_variable_n(s, canonical, strlen(canonical));
+}
+
+int molS_variable_n(mol_symtab *s, const char *canonical, size_t n) {
   bool created;
-  size_t n = strlen(canonical);
   if (n > MOL_MAX_NAME) return -1;
   int id = space_get(s, &s->vars, canonical, n, &created);
   if (id < 0 || !created) return id;
@@ -232,13 +235,15 @@ const mol_copy_pair *molS_pair(const mol_symtab *s, int index) {
 }
 int molS_pair_count(const mol_symtab *s) { return s->npairs; }
 
-int mol_symtab_query(mol_symtab *s, const char *canonical) {
+int mol_symtab_query(mol_symtab *s, const char *canonical) { return molS_query_n(s, canonical, strlen(canonical)); }
+int mol_symtab_context(mol_symtab *s, const char *canonical) { return molS_context_n(s, canonical, strlen(canonical)); }
+int molS_query_n(mol_symtab *s, const char *canonical, size_t n) {
   bool created;
-  return space_get(s, &s->queries, canonical, strlen(canonical), &created);
+  return space_get(s, &s->queries, canonical, n, &created);
 }
-int mol_symtab_context(mol_symtab *s, const char *canonical) {
+int molS_context_n(mol_symtab *s, const char *canonical, size_t n) {
   bool created;
-  return space_get(s, &s->contexts, canonical, strlen(canonical), &created);
+  return space_get(s, &s->contexts, canonical, n, &created);
 }
 int mol_symtab_variable_count(const mol_symtab *s) { return s->vars.count; }
 int mol_symtab_query_count(const mol_symtab *s) { return s->queries.count; }
@@ -268,6 +273,8 @@ static const struct {
     {"q", "query"}, {"v", "variable"}, {"t", "temp"}, {"c", "context"}, {"global", "query"},
 };
 
+static inline char ascii_lower(char c) { return c >= 'A' && c <= 'Z' ? (char)(c + ('a' - 'A')) : c; }
+
 int mol_canonical_name(const char *name, size_t len, char *out, size_t outsize) {
   size_t first = 0;
   while (first < len && name[first] != '.') first++;
@@ -278,7 +285,7 @@ int mol_canonical_name(const char *name, size_t len, char *out, size_t outsize) 
       size_t al = strlen(aliases[i].from);
       if (al != first) continue;
       size_t j = 0;
-      while (j < al && tolower((unsigned char)name[j]) == aliases[i].from[j]) j++;
+      while (j < al && ascii_lower(name[j]) == aliases[i].from[j]) j++;
       if (j == al) rep = aliases[i].to;
     }
   }
@@ -292,7 +299,7 @@ int mol_canonical_name(const char *name, size_t len, char *out, size_t outsize) 
   }
   for (size_t i = start; i < len; i++) {
     if (o + 1 >= outsize) return -1;
-    out[o++] = (char)tolower((unsigned char)name[i]);
+    out[o++] = ascii_lower(name[i]);
   }
   out[o] = '\0';
   return (int)o;
