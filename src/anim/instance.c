@@ -296,6 +296,22 @@ static bool build_tree(anim_instance *I) {
 
 /* ---- create / destroy ------------------------------------------------------------------- */
 
+static bool expr_se(const scn_expr *e) { return e->prog && mol_program_has_side_effects(e->prog); }
+static bool rgba_se(const scn_rgba_expr *c) {
+  return c->present && (expr_se(&c->rgba[0]) || expr_se(&c->rgba[1]) || expr_se(&c->rgba[2]) || expr_se(&c->rgba[3]));
+}
+/* Whether evaluating this render controller can assign variables (then output passes restore them). */
+static bool rc_has_side_effects(const scn_render_controller *rc) {
+  bool se = rc->geometry && mol_program_has_side_effects(rc->geometry);
+  for (int i = 0; i < rc->n_textures; i++) se |= rc->textures[i] && mol_program_has_side_effects(rc->textures[i]);
+  for (int i = 0; i < rc->n_materials; i++) se |= rc->materials[i].expr && mol_program_has_side_effects(rc->materials[i].expr);
+  for (int i = 0; i < rc->n_part_visibility; i++)
+    se |= rc->part_visibility[i].expr && mol_program_has_side_effects(rc->part_visibility[i].expr);
+  se |= rgba_se(&rc->color) || rgba_se(&rc->overlay_color) || rgba_se(&rc->is_hurt_color) || rgba_se(&rc->on_fire_color);
+  se |= expr_se(&rc->uv_offset[0]) || expr_se(&rc->uv_offset[1]) || expr_se(&rc->uv_scale[0]) || expr_se(&rc->uv_scale[1]);
+  return se || expr_se(&rc->light_color_multiplier);
+}
+
 static uint64_t fnv1a(const char *s) {
   uint64_t h = 1469598103934665603ull;
   for (; s && *s; s++) h = (h ^ (unsigned char)*s) * 1099511628211ull;
@@ -400,14 +416,14 @@ anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms,
 
   for (int r = 0; r < entity->n_render_controllers; r++) {
     const scn_render_controller *rc = entity->render_controllers[r].rc;
-    if (!rc) continue;
-    const mol_program *ps[4] = {rc->geometry, NULL, NULL, NULL};
-    for (int i = 0; i < 1; i++)
-      if (ps[i] && mol_program_has_side_effects(ps[i])) I->rc_side_effects = true;
-    for (int i = 0; i < rc->n_textures; i++)
-      if (rc->textures[i] && mol_program_has_side_effects(rc->textures[i])) I->rc_side_effects = true;
+    if (entity->render_controllers[r].condition && mol_program_has_side_effects(entity->render_controllers[r].condition))
+      I->rc_side_effects = true;
+    if (rc && rc_has_side_effects(rc)) I->rc_side_effects = true;
   }
-
+  for (int i = 0; i < 4; i++) { /* scale expressions are evaluated by output passes too */
+    const mol_program *sp = i == 3 ? entity->scale : entity->scale_xyz[i];
+    if (sp && mol_program_has_side_effects(sp)) I->rc_side_effects = true;
+  }
   I->rule_cache = calloc((size_t)(entity->n_render_controllers * I->n_geos + 1), sizeof *I->rule_cache);
   if (!I->rule_cache) goto oom;
   mol_vars_init(&I->vars, I->syms);
