@@ -138,11 +138,10 @@ static void check_next(mol_parser *P, mol_tok t, const char *what) {
   next(P);
 }
 
-/* Case-insensitive test of the current name token against a keyword. */
-static bool is_keyword(const mol_parser *P, const char *kw) {
-  if (P->tk.t != TK_NAME) return false;
-  size_t n = strlen(kw);
-  if (P->tk.len != n) return false;
+/* Case-insensitive test of the current name token against a keyword (IS_KW passes its length). */
+#define IS_KW(P, kw) is_keyword((P), (kw), sizeof(kw) - 1)
+static bool is_keyword(const mol_parser *P, const char *kw, size_t n) {
+  if (P->tk.t != TK_NAME || P->tk.len != n) return false;
   for (size_t i = 0; i < n; i++) {
     char c = P->src[P->tk.pos + i];
     if (c >= 'A' && c <= 'Z') c = (char)(c - 'A' + 'a');
@@ -440,21 +439,21 @@ static void for_each_stat(mol_parser *P, expdesc *e, size_t pos) {
 /* name -> variable | temp | context | query | mathcall | resource | array '[' expr ']' | keyword */
 static void name_exp(mol_parser *P, expdesc *e) {
   mol_token t = P->tk;
-  if (is_keyword(P, "true") || is_keyword(P, "false")) {
+  if (IS_KW(P, "true") || IS_KW(P, "false")) {
     init_exp(e, E_NUM, t.pos);
-    e->num = is_keyword(P, "true") ? 1.0f : 0.0f;
+    e->num = IS_KW(P, "true") ? 1.0f : 0.0f;
     next(P);
     return;
   }
-  if (is_keyword(P, "this")) {
+  if (IS_KW(P, "this")) {
     next(P);
     emit(P, OP_PUSHTHIS, 0, 1);
     init_exp(e, E_CODE, t.pos);
     return;
   }
-  if (is_keyword(P, "loop")) return loop_stat(P, e, t.pos);
-  if (is_keyword(P, "for_each")) return for_each_stat(P, e, t.pos);
-  if (is_keyword(P, "return") || is_keyword(P, "break") || is_keyword(P, "continue")) {
+  if (IS_KW(P, "loop")) return loop_stat(P, e, t.pos);
+  if (IS_KW(P, "for_each")) return for_each_stat(P, e, t.pos);
+  if (IS_KW(P, "return") || IS_KW(P, "break") || IS_KW(P, "continue")) {
     /* as in Mojang's documentation: `(v.y > 20) ? break;` — a jump used as an operand */
     expdesc unused;
     enter_level(P, t.pos);
@@ -816,7 +815,7 @@ static void loop_jump(mol_parser *P, bool is_break, size_t pos) {
  * Returns true when it left a value on the stack (an expression statement). */
 static bool statement(mol_parser *P, expdesc *e) {
   size_t pos = P->tk.pos;
-  if (is_keyword(P, "return")) {
+  if (IS_KW(P, "return")) {
     next(P);
     expdesc v;
     expr(P, &v);
@@ -824,8 +823,8 @@ static bool statement(mol_parser *P, expdesc *e) {
     emit(P, OP_RET, 0, -1);
     return false;
   }
-  if (is_keyword(P, "break") || is_keyword(P, "continue")) {
-    bool brk = is_keyword(P, "break");
+  if (IS_KW(P, "break") || IS_KW(P, "continue")) {
+    bool brk = IS_KW(P, "break");
     next(P);
     loop_jump(P, brk, pos);
     return false;
