@@ -567,7 +567,8 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
     rc = MR_EXIT_INPUT;
     goto done;
   }
-  pack = scn_pack_open(packs, n_packs, d);
+  scn_pack_options po = {.test_flip_mirror = scene.render.test_flip_mirror};
+  pack = scn_pack_open_ex(packs, n_packs, &po, d);
   if (!pack) {
     rc = MR_EXIT_INPUT;
     goto done;

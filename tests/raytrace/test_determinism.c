@@ -66,19 +66,6 @@ static long file_bytes(const char *path, unsigned char **buf) {
   return n;
 }
 
-/* img_write stamps a DateTime attribute into EXR headers (requested: an option to leave it
- * out, docs/dev/requests-img.md); blank its value so the comparison covers every other byte. */
-static void blank_datetime(unsigned char *b, long n) {
-  static const char key[] = "DateTime\0string";
-  for (long i = 0; i + (long)sizeof key + 4 < n; i++)
-    if (memcmp(b + i, key, sizeof key) == 0) {
-      long at = i + (long)sizeof key;
-      int len = b[at] | b[at + 1] << 8 | b[at + 2] << 16 | b[at + 3] << 24;
-      for (long k = 0; k < len && at + 4 + k < n; k++) b[at + 4 + k] = 0;
-      return;
-    }
-}
-
 int main(void) {
   fx_mob *m = calloc(1, sizeof *m);
   fx_init(m, 64, 64);
@@ -101,10 +88,7 @@ int main(void) {
   }
   unsigned char *b[3] = {0};
   long n[3];
-  for (int t = 0; t < 3; t++) {
-    n[t] = file_bytes(exr[t], &b[t]);
-    if (n[t] > 0) blank_datetime(b[t], n[t]);
-  }
+  for (int t = 0; t < 3; t++) n[t] = file_bytes(exr[t], &b[t]);
   CHECK(n[0] > 0 && n[0] == n[1] && n[0] == n[2]);
   if (n[0] > 0 && n[0] == n[1] && n[0] == n[2]) {
     CHECK(memcmp(b[0], b[1], (size_t)n[0]) == 0);
