@@ -505,7 +505,7 @@ static gd_geo *merge(mr_arena *a, const gd_geo *parent, const gd_geo *child) {
   if (child->has_vbo) memcpy(m->vbo, child->vbo, sizeof m->vbo), m->has_vbo = true;
   m->bones = MR_ARENA_NEW(a, gd_bone, parent->n_bones + child->n_bones + 1);
   if (!m->bones) return NULL;
-  memcpy(m->bones, parent->bones, sizeof(gd_bone) * (size_t)parent->n_bones);
+  if (parent->n_bones) memcpy(m->bones, parent->bones, sizeof(gd_bone) * (size_t)parent->n_bones);
   m->n_bones = parent->n_bones;
   for (int i = 0; i < child->n_bones; i++) {
     const gd_bone *cb = &child->bones[i];

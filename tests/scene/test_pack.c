@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <stb_image_write.h>
+
 #include "check.h"
 #include "pack.h"
 #include "scene_internal.h"
@@ -347,6 +349,49 @@ static void test_flip_mirror(void) {
   mr_diags_fini(&d);
 }
 
+/* JPEG decoding and the tail of the extension order (.jpg before .jpeg), on a pack made here. */
+static void test_jpeg(void) {
+  char root[1024], path[4096];
+  snprintf(root, sizeof root, "%s/scene_jpeg_pack", MR_BINARY_DIR);
+  snprintf(path, sizeof path, "rm -rf '%s' && mkdir -p '%s/textures' '%s/entity'", root, root, root);
+  if (system(path) != 0) return;
+  unsigned char px[8 * 8 * 3];
+  for (int i = 0; i < 64; i++) px[i * 3] = 200, px[i * 3 + 1] = 100, px[i * 3 + 2] = 50;
+  snprintf(path, sizeof path, "%s/textures/a.jpg", root);
+  CHECK(stbi_write_jpg(path, 8, 8, 3, px, 100));
+  for (int i = 0; i < 64; i++) px[i * 3] = 0;
+  snprintf(path, sizeof path, "%s/textures/a.jpeg", root); /* must lose against a.jpg */
+  CHECK(stbi_write_jpg(path, 8, 8, 3, px, 100));
+  snprintf(path, sizeof path, "%s/textures/b.jpeg", root);
+  CHECK(stbi_write_jpg(path, 8, 8, 3, px, 100));
+  snprintf(path, sizeof path, "%s/entity/e.json", root);
+  FILE *f = fopen(path, "w");
+  if (!f) return;
+  fputs("{\"format_version\": \"1.10.0\", \"minecraft:client_entity\": {\"description\": {\"identifier\": \"t:j\", "
+        "\"textures\": {\"a\": \"textures/a\", \"b\": \"textures/b\"}}}}", f);
+  fclose(f);
+  mr_diags d;
+  mr_diags_init(&d);
+  const char *dirs[] = {root};
+  scn_pack *p = scn_pack_open(dirs, 1, &d);
+  const scn_entity *e = scn_pack_entity(p, "t:j");
+  CHECK(e != NULL);
+  if (e) {
+    CHECK_INT(scn_pack_load_textures(p, e, &d), 0);
+    const scn_texture *a = scn_entity_texture(e, "a"), *b = scn_entity_texture(e, "b");
+    CHECK(ends_with(a->path, "/textures/a.jpg") && ends_with(b->path, "/textures/b.jpeg"));
+    CHECK(a->image.width == 8 && a->image.height == 8);
+    if (a->image.rgba) {
+      CHECK_NEAR(a->image.rgba[0], lin(200), 0.01);
+      CHECK_NEAR(a->image.rgba[2], lin(50), 0.01);
+      CHECK_NEAR(a->image.rgba[3], 1, 0);
+    }
+  }
+  CHECK_INT(d.n_errors + d.n_warnings, 0);
+  scn_pack_close(p);
+  mr_diags_fini(&d);
+}
+
 static void test_symlinks(void) {
   char root[1024], path[1200], target[1200];
   snprintf(root, sizeof root, "%s/scene_symlink_pack", MR_BINARY_DIR);
@@ -455,6 +500,7 @@ int main(void) {
   test_base();
   test_stack();
   test_flip_mirror();
+  test_jpeg();
   test_symlinks();
   test_malformed();
   return check_summary("scene.pack");
