@@ -96,6 +96,8 @@ struct anim_instance {
   bool channel_side_effects;      /* some channel expression assigns variables */
 
   int *var_ov_ids;                /* placement->variables ids */
+  const char **var_ov_str;        /* their string values, interned at creation (or NULL) */
+  const char *empty_str;          /* interned "" */
   bool rc_side_effects;           /* some render-controller expression assigns variables */
   mol_value *vars_scratch;        /* save/restore around output passes */
 

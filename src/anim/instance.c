@@ -408,7 +408,15 @@ anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms,
   int nvo = P ? P->n_variables : 0;
   I->var_ov_ids = calloc((size_t)nvo + 1, sizeof(int));
   if (!I->var_ov_ids) goto oom;
-  for (int i = 0; i < nvo; i++) I->var_ov_ids[i] = P->variables[i].name ? mol_symtab_variable(I->syms, P->variables[i].name) : -1;
+  I->var_ov_str = calloc((size_t)nvo + 1, sizeof *I->var_ov_str);
+  if (!I->var_ov_str) goto oom;
+  for (int i = 0; i < nvo; i++) {
+    I->var_ov_ids[i] = P->variables[i].name ? mol_symtab_variable(I->syms, P->variables[i].name) : -1;
+    /* interned now: evaluation never writes to the shared symtab (instances may run on threads) */
+    if (P->variables[i].str)
+      I->var_ov_str[i] = mol_symtab_intern(I->syms, P->variables[i].str, strlen(P->variables[i].str));
+  }
+  I->empty_str = mol_symtab_intern(I->syms, "", 0);
   if (!anim_queries_build(I, P ? P->queries : NULL, P ? P->n_queries : 0)) goto oom;
   if (!build_tree(I)) goto oom;
   I->hurt = anim_query_input(I, "query.is_hurt") != 0.0f || anim_query_input(I, "query.hurt_time") > 0.0f;
@@ -467,6 +475,7 @@ void anim_instance_destroy(anim_instance *I) {
   free(I->qval);
   free(I->qstr);
   free(I->var_ov_ids);
+  free(I->var_ov_str);
   if (I->vars.slots) mol_vars_fini(&I->vars);
   sim_free(&I->sim);
   for (int i = 0; i < I->cap_checkpoints; i++) sim_free(&I->checkpoints[i]);
@@ -501,9 +510,9 @@ static void apply_var_overrides(anim_instance *I) {
     int id = I->var_ov_ids[i];
     if (id < 0 || id >= I->vars.count) continue;
     mol_value v = mol_num(P->variables[i].value);
-    if (P->variables[i].str) {
+    if (I->var_ov_str[i]) {
       v.kind = MOL_STR;
-      v.str = mol_symtab_intern(I->syms, P->variables[i].str, strlen(P->variables[i].str));
+      v.str = I->var_ov_str[i];
     }
     I->vars.slots[id] = v;
   }

@@ -246,7 +246,7 @@ static mol_value q_empty_string(void *user, const mol_call *c) {
     mol_value v = {MOL_STR, 0.0f, I->qstr[c->query_id]};
     return v;
   }
-  mol_value v = {MOL_STR, 0.0f, mol_symtab_intern(I->syms, "", 0)};
+  mol_value v = {MOL_STR, 0.0f, I->empty_str};
   return v;
 }
 
