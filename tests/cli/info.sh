@@ -40,7 +40,7 @@ run "$bin" info --pack "$zoo" --entity mobrender:nobody
 expect "unknown entity" 3 "no client entity or attachable 'mobrender:nobody'"
 # fixture stack: base + addon, the addon's engine version selects the 1.20.0 definition
 run "$bin" info --pack "$fx/base" --pack "$fx/addon" --entity test:thing
-expect "stack" 3 'file: entity/thing.future.json' 'leaves the pack .*\[E3012\]'
+expect "stack" 0 'file: entity/thing.future.json' 'default: textures/thing -> .*/addon/textures/thing.png'
 run "$bin" info --pack "$fx/base" --entity test:legacy
 expect "textures" 3 'escape: \.\./addon/textures/thing -> MISSING \(placeholder\)' \
        'huge.png: error: image is 100000x100000.*\[E3402\]' 'trunc.png: warning: image cannot be decoded'

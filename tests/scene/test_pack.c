@@ -325,6 +325,9 @@ static void test_stack(void) {
   /* textures: the top pack's file wins */
   if (a) CHECK(ends_with(scn_entity_texture(a, "default")->path, "/addon/textures/thing.png"));
   if (t) CHECK(scn_entity_texture(t, "default") == scn_entity_texture(a, "default"));
+  /* an entity the top pack defines replaces the lower pack's, whatever their min_engine_version */
+  const scn_entity *l = scn_pack_entity(p, "test:legacy");
+  CHECK(l && strcmp(l->file, "entity/legacy_override.json") == 0 && l->n_anims == 0);
   scn_pack_close(p);
   mr_diags_fini(&d);
 }
