@@ -12,6 +12,7 @@
 #include "anim.h"
 #include "cli.h"
 
+#define POSE_E_INPUT 7201 /* pose: unknown entity, scene without entity, out of memory (docs/pose-format.md) */
 #define POSE_MAX_SETS 256
 #define POSE_MAX_ANIMS 64
 
@@ -434,7 +435,7 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
       goto done;
     }
     if (scene.n_entities == 0) {
-      mr_error(&ctx->diags, 7001, NULL, "%s: the scene has no entity", scene_path);
+      mr_error(&ctx->diags, POSE_E_INPUT, NULL, "%s: the scene has no entity", scene_path);
       rc = MR_EXIT_INPUT;
       goto done;
     }
@@ -446,7 +447,7 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
             (scene.entities[i].identifier && strcmp(scene.entities[i].identifier, entity_arg) == 0))
           pick = i;
       if (pick < 0) {
-        mr_error(&ctx->diags, 7001, NULL, "%s: no entity named '%s' in the scene", scene_path, entity_arg);
+        mr_error(&ctx->diags, POSE_E_INPUT, NULL, "%s: no entity named '%s' in the scene", scene_path, entity_arg);
         rc = MR_EXIT_INPUT;
         goto done;
       }
@@ -501,7 +502,7 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
   }
   const scn_entity *E = scn_pack_entity(pack, ent.identifier);
   if (!E) {
-    mr_error(&ctx->diags, 7001, NULL, "no client entity '%s' in the pack stack", ent.identifier ? ent.identifier : "");
+    mr_error(&ctx->diags, POSE_E_INPUT, NULL, "no client entity '%s' in the pack stack", ent.identifier ? ent.identifier : "");
     rc = MR_EXIT_INPUT;
     goto done;
   }
@@ -513,7 +514,7 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
   }
   anim_frame fr;
   if (!anim_instance_frame(inst, frame, &arena, &fr, &ctx->diags)) {
-    mr_error(&ctx->diags, 7001, NULL, "out of memory posing frame %d", frame);
+    mr_error(&ctx->diags, POSE_E_INPUT, NULL, "out of memory posing frame %d", frame);
     rc = MR_EXIT_INTERNAL;
     goto done;
   }
