@@ -25,15 +25,10 @@ expect_rc() {
   [ "$rc" -eq "$want" ] || fail "mobrender $* exited $rc, want $want"
 }
 
-expect_out 7 eval '1 + 2 * 3'
+# (each start of the full binary costs ~0.5 s of shared-library loading: keep invocations few)
 expect_out 6.5 eval 'q.a * 2 + v.x' --set q.a=3 --set v.x=0.5
-expect_out 2 eval --set 'query.f(1)=2' -- 'q.f(1) + q.f(5)' # the exact call is bound, q.f(5) is not
-expect_out texture.default eval 'Texture.Default'
-expect_out 1 eval "q.get_name == 'toast'" --set "q.get_name='toast'"
+expect_out 3 eval --set 'query.f(1)=2' --set "q.get_name='toast'" -- "q.f(1) + q.f(5) + (q.get_name == 'toast')"
 expect_out -1 eval -- '-1'
-expect_out 1024 eval 't.i = 0; loop(5000, { t.i = t.i + 1; }); return t.i;'
-expect_out 0 eval 'math.sign(0) + 1'
-expect_out "21" eval 'v.x = 0; v.y = 1; loop(10, { t.x = v.x + v.y; v.x = v.y; v.y = t.x; (v.y > 20) ? break; }); return v.y;'
 got=$("$bin" eval --writes 'v.a = 2; t.b = v.a * 3;' 2>/dev/null)
 [ "$got" = "$(printf '0\nvariable.a = 2\ntemp.b = 6')" ] || fail "--writes printed '$got'"
 
@@ -59,14 +54,22 @@ expect_rc 3 eval --jsonl "$tmp/none.jsonl" --env "$tmp/none.tsv"
 printf 'this\t0.5\nquery.q\t2\n' > "$tmp/env.tsv"
 printf '%s\n' '{"id":"a","expr":"this * q.q"}' '{"id":"b","expr":"1 +"}' \
   '{"id":"c","expr":"v.x = 12.5;"}' '{"id":"d","expr":"array.s[3]","arrays":{"array.s":["texture.x","texture.y"]}}' \
-  '{"id":"e","expr":"1/0 + math.sqrt(-1)"}' > "$tmp/cases.jsonl"
+  '{"id":"e","expr":"1/0 + math.sqrt(-1)"}' '{"id":"f","expr":"1 + 2 * 3"}' '{"id":"g","expr":"Texture.Default"}' \
+  '{"id":"h","expr":"t.i = 0; loop(5000, { t.i = t.i + 1; }); return t.i;"}' '{"id":"i","expr":"math.sign(0) + 1"}' \
+  '{"id":"j","expr":"v.x = 0; v.y = 1; loop(10, { t.x = v.x + v.y; v.x = v.y; v.y = t.x; (v.y > 20) ? break; }); return v.y;"}' \
+  > "$tmp/cases.jsonl"
 "$bin" eval --jsonl - --env "$tmp/env.tsv" < "$tmp/cases.jsonl" > "$tmp/out" 2>"$tmp/err"; rc=$?
 [ "$rc" -eq 0 ] || fail "--jsonl batch exited $rc"
 want='{"id":"a","num":1}
 {"id":"b","err":"1:4: unexpected end of expression"}
 {"id":"c","num":0,"writes":{"variable.x":{"num":12.5}}}
 {"id":"d","str":"texture.y"}
-{"id":"e","num":"nan"}'
+{"id":"e","num":"nan"}
+{"id":"f","num":7}
+{"id":"g","str":"texture.default"}
+{"id":"h","num":1024,"writes":{"temp.i":{"num":1024}}}
+{"id":"i","num":0}
+{"id":"j","num":21,"writes":{"variable.x":{"num":13},"variable.y":{"num":21},"temp.x":{"num":21}}}'
 [ "$(cat "$tmp/out")" = "$want" ] || fail "--jsonl batch printed: $(cat "$tmp/out")"
 
 # the vanilla corpus
