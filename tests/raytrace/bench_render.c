@@ -46,7 +46,8 @@ static void pose(fx_mob *m, int frame) {
 
 int main(int argc, char **argv) {
   int threads = argc > 1 ? atoi(argv[1]) : 2;
-  bool quick = argc > 3 && strcmp(argv[3], "quick") == 0; /* for profiling: 480×270, no crowd */
+  bool quick = argc > 3 && strcmp(argv[3], "quick") == 0;   /* for profiling: 480×270, no crowd */
+  bool single = argc > 3 && strcmp(argv[3], "single") == 0; /* (d): one 1080p frame, nothing else */
   mr_diags d;
   mr_diags_init(&d);
   fx_mob *m = calloc(1, sizeof *m);
@@ -67,7 +68,8 @@ int main(int argc, char **argv) {
   double build = 0, render = 0;
   uint64_t rays = 0;
   rt_camera cam;
-  for (int f = 0; f < 3; f++) {
+  int nf = single ? 1 : 3;
+  for (int f = 0; f < nf; f++) {
     pose(m, f);
     rt_renderer_begin_frame(r, &fr, 1, f, &d);
     float lo[3], hi[3];
@@ -79,14 +81,26 @@ int main(int argc, char **argv) {
     rays += s->camera_rays + s->bounce_rays + s->shadow_rays;
   }
   double pt_rate = rays / render;
-  if (argc > 2) rt_renderer_export_obj(r, argv[2], &d);
+  if (single) {
+    printf("single frame: build %.3f ms, render %.3f s\n", build * 1e3, render);
+    return 0;
+  }
+  if (argc > 2 && argv[2][0]) rt_renderer_export_obj(r, argv[2], &d);
   /* (a) bare Embree with the same BVH, camera and ray mix */
   double bare = rt_renderer_bench_bare(r, &cam, &d);
+  double bare2 = rt_renderer_bench_bare(r, &cam, &d); /* best of two: the machine is shared */
+  if (bare2 > bare) bare = bare2;
   printf("mob: %d boxes, %d quads\n", boxes, rt_renderer_stats(r)->n_quads);
-  printf("single_1080p_16spp: build_ms=%.3f render_s=%.3f share_pct=%.4f\n", build / 3 * 1e3, render / 3,
+  {
+    float lo[3], hi[3];
+    rt_renderer_bounds(r, lo, hi);
+    printf("camera: --vp %.4f %.4f %.4f --vi %.4f %.4f %.4f --fov %.1f\n", cam.eye[0], cam.eye[1], cam.eye[2],
+           (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2, cam.fov_deg);
+  }
+  printf("single_1080p_16spp: build_ms=%.3f render_s=%.3f share_pct=%.4f\n", build / nf * 1e3, render / nf,
          100.0 * build / (build + render));
   printf("rays: path_tracer=%.3f Mrays/s bare_embree=%.3f Mrays/s ratio=%.3f (rays per frame %.1f M)\n",
-         pt_rate * 1e-6, bare * 1e-6, bare > 0 ? pt_rate / bare : 0, rays / 3.0 * 1e-6);
+         pt_rate * 1e-6, bare * 1e-6, bare > 0 ? pt_rate / bare : 0, rays / (double)nf * 1e-6);
   rt_renderer_destroy(r);
   rt_film_fini(&film);
 
