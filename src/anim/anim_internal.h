@@ -106,6 +106,8 @@ struct anim_instance {
   float *qval;
   const char **qstr;
   int n_q;
+  bool fixed_anim;                /* every instance held at fixed_anim_value (scene anim_time or query.anim_time) */
+  float fixed_anim_value;
   int q_speed;                    /* query.modified_move_speed, or -1 */
   bool hurt, on_fire;             /* from the query inputs (appearance overlays) */
 

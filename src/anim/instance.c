@@ -417,6 +417,8 @@ anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms,
       I->var_ov_str[i] = mol_symtab_intern(I->syms, P->variables[i].str, strlen(P->variables[i].str));
   }
   I->empty_str = mol_symtab_intern(I->syms, "", 0);
+  I->fixed_anim = P && P->fixed_anim_time;
+  I->fixed_anim_value = P ? P->anim_time : 0.0f;
   if (!anim_queries_build(I, P ? P->queries : NULL, P ? P->n_queries : 0)) goto oom;
   if (!build_tree(I)) goto oom;
   I->hurt = anim_query_input(I, "query.is_hurt") != 0.0f || anim_query_input(I, "query.hurt_time") > 0.0f;
@@ -605,8 +607,8 @@ static void tick_clip(anim_instance *I, int ni, float w, float xf, int ctrl_ctx)
     const scn_anim_override *ov = &P->animations[n->override_idx];
     if (I->ev.life_time < ov->start) return;
     at = (I->ev.life_time - ov->start) * ov->speed;
-  } else if (P && P->fixed_anim_time) {
-    at = P->anim_time;
+  } else if (I->fixed_anim) {
+    at = I->fixed_anim_value;
   } else if (a->anim_time_update) {
     float saved = I->ev.delta;
     I->ev.anim_time = f == s->play_frame ? 0.0f : s->anim_time;
@@ -781,7 +783,7 @@ static void sim_frame(anim_instance *I, int f) {
   const scn_scene_entity *P = I->placement;
   I->ev.frame = f;
   I->ev.life_time = (float)f * I->dt + (P ? P->time_offset : 0.0f);
-  I->ev.delta = f == 0 || (P && P->fixed_anim_time) ? 0.0f : I->dt;
+  I->ev.delta = f == 0 || I->fixed_anim ? 0.0f : I->dt;
   I->ev.anim_time = 0.0f;
   I->ev.lerp_alpha = 0.0f;
   I->ev.ctrl_node = -1;

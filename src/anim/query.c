@@ -307,10 +307,21 @@ bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
     int id = mol_symtab_find_query(I->syms, ov[i].name);
     if (id < 0 || id >= n) continue;
     const char *nm = ov[i].name + 6;
-    if (strcmp(nm, "anim_time") == 0 || strcmp(nm, "delta_time") == 0 || strcmp(nm, "key_frame_lerp_time") == 0 ||
+    if (strcmp(nm, "anim_time") == 0) { /* §4.4 "for a still, set query.anim_time = T": a fixed anim_time */
+      I->fixed_anim = true;
+      I->fixed_anim_value = ov[i].value;
+      continue;
+    }
+    if ( strcmp(nm, "delta_time") == 0 || strcmp(nm, "key_frame_lerp_time") == 0 ||
         strcmp(nm, "all_animations_finished") == 0 || strcmp(nm, "any_animation_finished") == 0 ||
         strcmp(nm, "state_time") == 0 || strcmp(nm, "life_time") == 0)
-      continue; /* computed by the simulation; use --time / fixed anim_time instead */
+    {
+      anim_warn_once(I, (uint64_t)(uintptr_t)ov[i].name, ANIM_W_MOLANG,
+                     "%s: '%s' is computed by the simulation and cannot be set (use the frame/time, or a fixed "
+                     "anim_time); the setting is ignored",
+                     I->entity->identifier, ov[i].name);
+      continue;
+    }
     I->qval[id] = ov[i].value;
     I->qstr[id] = ov[i].str ? mol_symtab_intern(I->syms, ov[i].str, strlen(ov[i].str)) : NULL;
     if (I->qtab[id] != q_empty_string) I->qtab[id] = q_value;

@@ -33,7 +33,7 @@ static void usage(FILE *f) {
           "  --frame N           frame to evaluate (default 0); the sequence is simulated from 0\n"
           "  --time T            seconds (frame = round(T·fps))\n"
           "  --fps F             frames per second (default: the scene's, else 20)\n"
-          "  --anim-time T       hold every animation at anim_time T (a still)\n"
+          "  --anim-time T       hold every animation at anim_time T (a still; = --set query.anim_time=T)\n"
           "  --rest-pose         no animation at all\n"
           "  --json              JSON (docs/pose-format.md) instead of the table\n"
           "  --help              this text\n"

@@ -99,6 +99,23 @@ int main(void) {
     /* once, still inside the length: plays */
     CHECK_NEAR(rot_at(lp, -1, 20, 20, 0), 10.0, 1e-3);
   }
+  /* a still by query.anim_time (§4.4 offline note) = the scene's fixed anim_time */
+  {
+    scn_entity *e = fx_entity(&F, "test:e", G);
+    fx_animate(&F, e, fx_entity_anim(e, "a", lin, NULL), NULL);
+    scn_override q[2] = {{"query.anim_time", 0.25f, NULL}, {"query.life_time", 9.0f, NULL}};
+    scn_scene_entity pl;
+    memset(&pl, 0, sizeof pl);
+    pl.queries = q;
+    pl.n_queries = 2;
+    int w0 = F.diags.n_warnings;
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, &pl, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 17, 0, &F)->local_rotation[1], 90.0, 1e-4);
+    CHECK_NEAR(r.fr.time, 17 * 0.05, 1e-5);  /* life_time cannot be set: warned, ignored */
+    CHECK_INT(F.diags.n_warnings - w0, 1);
+    fx_run_end(&r);
+  }
   /* loop: t = L samples the end (BB), not the start */
   {
     scn_animation *lp = fx_anim(&F, "animation.lpend", SCN_LOOP_REPEAT, 2.0f, 1);
