@@ -269,8 +269,10 @@ int mol_symtab_find_context(const mol_symtab *s, const char *canonical) {
  * match is on the whole component. */
 static const struct {
   const char *from, *to;
+  uint8_t from_len, to_len;
 } aliases[] = {
-    {"q", "query"}, {"v", "variable"}, {"t", "temp"}, {"c", "context"}, {"global", "query"},
+    {"q", "query", 1, 5}, {"v", "variable", 1, 8}, {"t", "temp", 1, 4}, {"c", "context", 1, 7},
+    {"global", "query", 6, 5},
 };
 
 static inline char ascii_lower(char c) { return c >= 'A' && c <= 'Z' ? (char)(c + ('a' - 'A')) : c; }
@@ -280,18 +282,18 @@ int mol_canonical_name(const char *name, size_t len, char *out, size_t outsize) 
   while (first < len && name[first] != '.') first++;
   size_t o = 0;
   const char *rep = NULL;
-  if (first < len) {
+  size_t rl = 0;
+  if (first < len && (first == 1 || first == 6)) {
     for (size_t i = 0; i < sizeof aliases / sizeof aliases[0]; i++) {
-      size_t al = strlen(aliases[i].from);
+      size_t al = aliases[i].from_len;
       if (al != first) continue;
       size_t j = 0;
       while (j < al && ascii_lower(name[j]) == aliases[i].from[j]) j++;
-      if (j == al) rep = aliases[i].to;
+      if (j == al) rep = aliases[i].to, rl = aliases[i].to_len;
     }
   }
   size_t start = 0;
   if (rep) {
-    size_t rl = strlen(rep);
     if (rl >= outsize) return -1;
     memcpy(out, rep, rl);
     o = rl;
