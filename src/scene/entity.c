@@ -316,6 +316,17 @@ scn_entity *scn_entity_resolve(scn_entity_draft *d, const scn_resolver *r) {
   if (d->has_animate) {
     for (int i = 0; i < d->n_animate && e->animate; i++) {
       int k = find_anim_ref(e, d->animate[i].name);
+      if (k < 0 && (strncmp(d->animate[i].name, "animation.", 10) == 0 || strncmp(d->animate[i].name, "controller.", 11) == 0)) {
+        /* a full identifier instead of a short name: resolve it directly (its own short name) */
+        scn_anim_ref *ar = MR_ARENA_NEW(a, scn_anim_ref, e->n_anims + 1);
+        if (ar) {
+          memcpy(ar, e->anims, sizeof *ar * (size_t)e->n_anims);
+          ar[e->n_anims] = (scn_anim_ref){d->animate[i].name, d->animate[i].name, NULL, NULL};
+          resolve_target(r, &ar[e->n_anims], &d->animate[i].where, e->identifier);
+          e->anims = ar;
+          k = e->n_anims++;
+        }
+      }
       if (k < 0) {
         scn_diag_where(r->diags, MR_WARNING, SCN_W_MISSING_ANIM, &d->animate[i].where,
                        "%s: scripts.animate plays \"%s\", which is not in its animations", e->identifier,

@@ -321,7 +321,9 @@ static void test_stack(void) {
   CHECK(w && w->length == 4 && w->loop == SCN_LOOP_ONCE && strcmp(w->file, "animations/override.json") == 0);
   CHECK(find_diag(&d, SCN_W_DUPLICATE_ID, "animation.thing.walk") == NULL); /* across packs: no warning */
   const scn_entity *a = scn_pack_entity(p, "test:addon");
-  CHECK(a && a->n_anims == 1 && a->anims[0].anim == scn_pack_animation(p, "animation.common.look"));
+  CHECK(a && a->n_anims == 2 && a->anims[0].anim == scn_pack_animation(p, "animation.common.look"));
+  /* a full identifier in scripts.animate resolves directly */
+  CHECK(a && a->n_animate == 2 && a->anims[a->animate[1].ref].anim == w);
   /* textures: the top pack's file wins */
   if (a) CHECK(ends_with(scn_entity_texture(a, "default")->path, "/addon/textures/thing.png"));
   if (t) CHECK(scn_entity_texture(t, "default") == scn_entity_texture(a, "default"));
