@@ -65,9 +65,15 @@ static void push_diag(mol_parser *P, int code, size_t pos, const char *msg) {
   mr_loc loc = {0};
   char *sl = NULL;
   const mol_origin *o = P->origin;
+  char withcol[600];
   if (o && o->line > 0) {
     loc.line = o->line + line - 1;
-    loc.col = line == 1 ? o->col + col - 1 : col;
+    if (o->col > 0) {
+      loc.col = line == 1 ? o->col + col - 1 : col;
+    } else { /* the string's column is unknown: say where in the expression */
+      snprintf(withcol, sizeof withcol, "%s (column %d of the expression)", msg, col);
+      msg = withcol;
+    }
   } else {
     loc.line = line;
     loc.col = col;

@@ -86,6 +86,15 @@ static void origins(mt_env *e) {
     CHECK_STR(d->json_path, "animations.a.bones.head.rotation[0]");
     CHECK_INT(d->code, MOL_E_SYNTAX);
   }
+  /* a known line but an unknown column: the expression's column goes into the message */
+  mol_origin o2 = {"f.json", 7, 0, NULL};
+  mr_diags_clear(&e->diags);
+  CHECK(!mol_compile(e->syms, &e->arena, src, strlen(src), &o2, &e->diags));
+  if (e->diags.count == 1) {
+    CHECK_INT(e->diags.items[0].line, 7);
+    CHECK_INT(e->diags.items[0].col, 0);
+    CHECK_STR(e->diags.items[0].message, "unexpected token '*' (column 4 of the expression)");
+  }
   /* no diags sink: still fails cleanly */
   CHECK(!mol_compile(e->syms, &e->arena, src, strlen(src), NULL, NULL));
 }
