@@ -122,8 +122,12 @@ static bool read_keyframe(scn_load *L, const cJSON *v, scn_keyframe *k) {
     /* distinct pre/post only when both are given and differ (anim's Catmull-Rom rule, §4.3) */
     k->has_pre_post = false;
     if (pre && post)
-      for (int i = 0; i < 3; i++)
-        if (k->pre[i].prog != k->post[i].prog || k->pre[i].value != k->post[i].value) k->has_pre_post = true;
+      for (int i = 0; i < 3; i++) {
+        const scn_expr *x = &k->pre[i], *y = &k->post[i];
+        bool same = (!x->prog && !y->prog && x->value == y->value) ||
+                    (x->prog && y->prog && strcmp(mol_program_source(x->prog), mol_program_source(y->prog)) == 0);
+        if (!same) k->has_pre_post = true;
+      }
     const char *mode = NULL;
     if (lm && scn_json_string(L->doc, L->diags, lm, &mode)) {
       if (scn_json_key_eq(mode, "catmullrom")) k->lerp = SCN_LERP_CATMULLROM;
