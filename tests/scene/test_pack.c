@@ -108,7 +108,10 @@ static void test_base(void) {
     CHECK(w->override_previous);
     CHECK_NEAR(w->length, 1.0, 0);
     CHECK(!w->length_declared);
-    CHECK_INT(w->n_bones, 2);
+    CHECK_INT(w->n_bones, 3);
+    if (w->n_bones == 3) /* the same text as pre and post is not a distinct pair (anim's Catmull-Rom rule) */
+      CHECK(w->bones[2].channels[SCN_ROTATION].n_keys == 1 && !w->bones[2].channels[SCN_ROTATION].keys[0].has_pre_post &&
+            w->bones[2].channels[SCN_ROTATION].keys[0].pre[0].prog);
     CHECK_STR(w->bones[0].bone, "body");
     const scn_channel *rot = &w->bones[0].channels[SCN_ROTATION];
     CHECK_INT(rot->n_keys, 3);
