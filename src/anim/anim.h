@@ -110,12 +110,14 @@ typedef struct anim_options {
 
 typedef struct anim_instance anim_instance;
 
-/* Creates the runtime state of one entity. Returns NULL after pushing errors. */
+/* Creates the runtime state of one entity. Returns NULL after pushing errors. Create instances
+ * on one thread (creation interns names in the pack's symtab); distinct instances may then be
+ * evaluated on distinct threads at once, one instance by one thread at a time. */
 anim_instance *anim_instance_create(const scn_pack *pack, const scn_entity *entity,
                                     const anim_options *opts, mr_diags *diags);
 void anim_instance_destroy(anim_instance *inst);
 
-/* Evaluates frame `frame` (time = frame / fps). Simulates forward from the last evaluated
+/* Evaluates frame `frame` (time = frame / fps + the placement's time_offset). Simulates forward from the last evaluated
  * frame (or from 0 — with a cached checkpoint — when asked for an earlier one), so frame N
  * alone is bit-identical to frame N of a sequence. The result lives in `frame_arena` until
  * it is reset. Returns false only on out-of-memory. */
