@@ -73,6 +73,14 @@ typedef struct anim_acc {
   bool rel_entity;
 } anim_acc;
 
+/* A query input given per first argument: "query.property('ns:x')" = value. */
+typedef struct anim_call_override {
+  int qid;
+  const char *arg_str; /* interned, or NULL: numeric argument arg_num */
+  float arg_num;
+  mol_value value;
+} anim_call_override;
+
 /* ---- the instance --------------------------------------------------------------------- */
 
 struct anim_instance {
@@ -109,6 +117,8 @@ struct anim_instance {
   bool fixed_anim;                /* every instance held at fixed_anim_value (scene anim_time or query.anim_time) */
   float fixed_anim_value;
   int q_speed;                    /* query.modified_move_speed, or -1 */
+  anim_call_override *call_ov;
+  int n_call_ov;
   bool hurt, on_fire;             /* from the query inputs (appearance overlays) */
 
   /* molang */

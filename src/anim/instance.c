@@ -476,6 +476,7 @@ void anim_instance_destroy(anim_instance *I) {
   free(I->qtab);
   free(I->qval);
   free(I->qstr);
+  free(I->call_ov);
   free(I->var_ov_ids);
   free(I->var_ov_str);
   if (I->vars.slots) mol_vars_fini(&I->vars);

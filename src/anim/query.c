@@ -112,6 +112,22 @@ static mol_value q_value(void *user, const mol_call *c) {
   }
   return mol_num(I->qval[c->query_id]);
 }
+/* An input query set per argument, e.g. query.property('minecraft:climate_variant') = 'warm' or
+ * query.has_armor_slot(1) = 1: the first argument selects; other calls read the plain value. */
+static mol_value q_call_value(void *user, const mol_call *c) {
+  anim_instance *I = inst_of(user);
+  if (c->nargs >= 1)
+    for (int i = 0; i < I->n_call_ov; i++) {
+      const anim_call_override *o = &I->call_ov[i];
+      if (o->qid != c->query_id) continue;
+      const mol_value *a = &c->args[0];
+      bool hit = o->arg_str ? (a->kind == MOL_STR && a->str && strcasecmp(a->str, o->arg_str) == 0)
+                            : (a->kind == MOL_NUM && a->num == o->arg_num);
+      if (hit) return o->value;
+    }
+  return q_value(user, c);
+}
+
 static mol_value q_unknown(void *user, const mol_call *c) {
   anim_instance *I = inst_of(user);
   I->unknown_qid = c->query_id;
@@ -275,9 +291,42 @@ static const struct {
 /* Builds qtab/qval/qstr for every query id of the symtab, applying `overrides`. */
 bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov);
 bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
-  /* ids for the overrides first, so the table covers them */
-  for (int i = 0; i < n_ov; i++)
-    if (ov[i].name && strncmp(ov[i].name, "query.", 6) == 0) mol_symtab_query(I->syms, ov[i].name);
+  /* ids for the overrides first, so the table covers them; "query.x(arg)" is a per-argument setting */
+  I->call_ov = calloc((size_t)n_ov + 1, sizeof *I->call_ov);
+  if (!I->call_ov) return false;
+  for (int i = 0; i < n_ov; i++) {
+    if (!ov[i].name || strncmp(ov[i].name, "query.", 6) != 0) continue;
+    const char *paren = strchr(ov[i].name, '(');
+    if (!paren) {
+      mol_symtab_query(I->syms, ov[i].name);
+      continue;
+    }
+    char base[256], arg[256];
+    size_t bl = (size_t)(paren - ov[i].name);
+    const char *close = strrchr(paren, ')');
+    size_t al = close && close > paren ? (size_t)(close - paren - 1) : 0;
+    if (bl >= sizeof base || al >= sizeof arg || !close) continue;
+    memcpy(base, ov[i].name, bl), base[bl] = 0;
+    memcpy(arg, paren + 1, al), arg[al] = 0;
+    char *comma = strchr(arg, ',');
+    if (comma) *comma = 0; /* the first argument selects */
+    char *a = arg;
+    while (*a == ' ') a++;
+    size_t n = strlen(a);
+    while (n > 0 && a[n - 1] == ' ') a[--n] = 0;
+    anim_call_override *o = &I->call_ov[I->n_call_ov];
+    o->qid = mol_symtab_query(I->syms, base);
+    if (n >= 2 && (a[0] == '\'' || a[0] == '"') && a[n - 1] == a[0]) {
+      o->arg_str = mol_symtab_intern(I->syms, a + 1, n - 2);
+    } else {
+      char *end;
+      o->arg_num = strtof(a, &end);
+      if (end == a) continue;
+    }
+    o->value = ov[i].str ? (mol_value){MOL_STR, 0.0f, mol_symtab_intern(I->syms, ov[i].str, strlen(ov[i].str))}
+                         : mol_num(ov[i].value);
+    I->n_call_ov++;
+  }
   int n = mol_symtab_query_count(I->syms);
   I->n_q = n;
   I->qtab = calloc((size_t)(n ? n : 1), sizeof *I->qtab);
@@ -302,8 +351,13 @@ bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
   I->q_speed = mol_symtab_find_query(I->syms, "query.modified_move_speed");
   if (I->q_speed >= n) I->q_speed = -1;
   /* overrides replace defaults and computed values (except the animation clock) */
+  for (int i = 0; i < I->n_call_ov; i++) {
+    int id = I->call_ov[i].qid;
+    if (id >= 0 && id < n && (I->qtab[id] == q_value || I->qtab[id] == q_unknown || I->qtab[id] == q_empty_string))
+      I->qtab[id] = q_call_value;
+  }
   for (int i = 0; i < n_ov; i++) {
-    if (!ov[i].name || strncmp(ov[i].name, "query.", 6) != 0) continue;
+    if (!ov[i].name || strncmp(ov[i].name, "query.", 6) != 0 || strchr(ov[i].name, '(')) continue;
     int id = mol_symtab_find_query(I->syms, ov[i].name);
     if (id < 0 || id >= n) continue;
     const char *nm = ov[i].name + 6;
@@ -324,7 +378,7 @@ bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
     }
     I->qval[id] = ov[i].value;
     I->qstr[id] = ov[i].str ? mol_symtab_intern(I->syms, ov[i].str, strlen(ov[i].str)) : NULL;
-    if (I->qtab[id] != q_empty_string) I->qtab[id] = q_value;
+    if (I->qtab[id] != q_empty_string && I->qtab[id] != q_call_value) I->qtab[id] = q_value;
   }
   return true;
 }

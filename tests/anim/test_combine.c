@@ -128,6 +128,27 @@ int main(void) {
     CHECK_NEAR(b.local_rotation[1], 7.0, 1e-5);
     CHECK_NEAR(b.local_rotation[2], 15.0, 1e-5);
   }
+  /* inputs per argument: query.property('ns:x') = 'warm', query.has_armor_slot(1) = 1 */
+  {
+    scn_entity *e = fx_entity(&F, "t:call", g);
+    scn_animation *a = fx_anim(&F, "animation.call", SCN_LOOP_REPEAT, 0.0f, 1);
+    fx_key_expr(&F, fx_keys(&F, a, 0, "head", SCN_ROTATION, 1), 0.0f,
+                "query.property('test:climate') == 'warm' ? 30 : 5", "query.has_armor_slot(1) * 7 + query.has_armor_slot(2)",
+                "query.property('test:other') == 'warm' ? 1 : 2");
+    fx_animate(&F, e, fx_entity_anim(e, "c", a, NULL), NULL);
+    scn_override q[2] = {{"query.property('test:climate')", 0.0f, "warm"}, {"query.has_armor_slot(1)", 1.0f, NULL}};
+    scn_scene_entity pl;
+    memset(&pl, 0, sizeof pl);
+    pl.queries = q;
+    pl.n_queries = 2;
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, &pl, 20));
+    const anim_bone *b = fx_frame_bone(&r, 0, 0, &F);
+    CHECK(b && fabsf(b->local_rotation[0] - 30.0f) < 1e-5f);
+    CHECK(b && fabsf(b->local_rotation[1] - 7.0f) < 1e-5f);
+    CHECK(b && fabsf(b->local_rotation[2] - 2.0f) < 1e-5f);
+    fx_run_end(&r);
+  }
   /* an unknown query reads 0 and is one warning per expression, not one per frame */
   {
     scn_entity *e = fx_entity(&F, "t:unk", g);
