@@ -537,15 +537,16 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
     ok_new = img_read(c->new_path, false, &na, err, sizeof err);
     if (!ok_new) {
       c->v = V_UNREADABLE;
-      snprintf(c->msg, sizeof c->msg, "cannot read the new image: %s", err);
+      snprintf(c->msg, sizeof c->msg, "cannot read the new image: %.400s", err);
       mr_error(&r->ctx->diags, DIFF_E_UNREADABLE, &ln, "cannot read image: %s", err);
     }
   }
   if (have_ref || !r->multi) {
     ok_ref = img_read(c->ref_path, false, &rb, err, sizeof err);
     if (!ok_ref) {
+      size_t l = c->v == V_UNREADABLE ? strlen(c->msg) : 0; /* keep the new image's message */
       c->v = V_UNREADABLE;
-      snprintf(c->msg, sizeof c->msg, "cannot read the reference: %s", err);
+      snprintf(c->msg + l, sizeof c->msg - l, "%scannot read the reference: %.400s", l ? "; " : "", err);
       mr_error(&r->ctx->diags, DIFF_E_UNREADABLE, &lr, "cannot read image: %s", err);
     }
   }
@@ -613,8 +614,9 @@ static void metrics_text(char *dst, size_t n, const img_compare_result *m, const
     return;
   }
   double pf = m->n_pixels ? 100.0 * (double)m->n_fail / (double)m->n_pixels : 0;
-  snprintf(dst, n, "mean %.3g rms %.3g PSNR %.1f dB max %.4g @ (%d, %d); %lld px (%.3g%%) > %g", m->mean_error,
-           m->rms_error, m->psnr, m->max_error, m->max_x, m->max_y, m->n_fail, pf, (double)o->fail);
+  snprintf(dst, n, "mean %.3g rms %.3g PSNR %.1f dB max %.4g @ (%d, %d); %lld px (%.3g%%) > %g%s", m->mean_error,
+           m->rms_error, m->psnr, m->max_error, m->max_x, m->max_y, m->n_fail, pf, (double)o->fail,
+           isfinite(m->max_error) ? "" : "; NaN/Inf in one image");
 }
 
 static const char *verdict_label(const diff_case *c) {

@@ -106,7 +106,8 @@ bool img_compare(const img_buf *a, const img_buf *b, int c0, int c1, const img_c
  * than `fail` (`warn`); the image fails when n_fail > failpercent % of the pixels or
  * max_error > hardfail (when hardfail > 0), else warns when n_warn > warnpercent % of the
  * pixels, else passes. mean/rms are over every compared value; psnr = 20·log10(1/rms) dB
- * (INFINITY when identical). A NaN/Inf in one image only counts as an infinite error. */
+ * (INFINITY when identical). A NaN/Inf in one image only (not the same in both) makes
+ * max_error INFINITY at its location and fails the image whatever the percentages. */
 
 /* A heat-coloured picture of |a − b| over channels [c0, c1): per pixel the largest channel
  * error, times `scale` (scale <= 0: 1 / the image's largest error), clamped to 0..1 and looked

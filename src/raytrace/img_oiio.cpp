@@ -440,7 +440,10 @@ bool img_compare(const img_buf *a, const img_buf *b, int c0, int c1, const img_c
     // OIIO reports no location when nothing differs: keep it defined.
     if (!(cr.maxerror > 0)) r->max_x = r->max_y = r->max_c = -1;
     double np = (double)r->n_pixels;
-    bool fail = (double)r->n_fail > o->failpercent / 100.0 * np || (o->hardfail > 0 && cr.maxerror > o->hardfail);
+    // OIIO reports a NaN/Inf in one image only as maxerror = inf without counting the pixel
+    // in nfail: such an image must never pass.
+    bool fail = (double)r->n_fail > o->failpercent / 100.0 * np || (o->hardfail > 0 && cr.maxerror > o->hardfail) ||
+                !std::isfinite(cr.maxerror);
     bool warn = (double)r->n_warn > o->warnpercent / 100.0 * np;
     r->verdict = fail ? 2 : warn ? 1 : 0;
     return true;

@@ -67,6 +67,10 @@ has "colour: identical"
 has "albedo: identical"
 has "depth:  mean 0.125 .* max 0.125 @ (0, 0); 128 px (100%) > 0.004"
 has "alpha:  identical"
+# a NaN in the new image fails whatever the allowance
+oiiotool --pattern constant:color=nan,0,0,1 1x1 4 e1.exr --paste +3+4 -d half -o nan.exr
+expect 1 "NaN" -- "$M" diff nan.exr e1.exr --fail 0.004 --failpercent 50
+has "max inf @ (3, 4); .*NaN/Inf in one image"
 # mismatches and unreadable inputs
 expect 2 "size mismatch" -- "$M" diff small.png a.png
 has "MISMATCH"

@@ -325,6 +325,22 @@ static void test_compare(void) {
   CHECK(img_compare(&a, &b, 3, 4, &o, &r, err, sizeof err) && r.verdict == 2);
   CHECK(r.max_x == 6 && r.max_y == 1 && r.max_c == 3 && r.max_error == 1.0);
 
+  /* a NaN in one image fails even with every percentage allowance; NaN in both is equal */
+  {
+    img_compare_opts lax = {0.004f, 100.0f, 0.0f, 0.004f, 100.0f};
+    float keep = b.data[(0 * W + 2) * 4 + 0];
+    b.data[(0 * W + 2) * 4 + 0] = NAN;
+    CHECK(img_compare(&a, &b, 0, 3, &lax, &r, err, sizeof err));
+    CHECK_INT(r.verdict, 2);
+    CHECK(isinf(r.max_error) && r.max_x == 2 && r.max_y == 0 && r.max_c == 0);
+    float akeep = a.data[(0 * W + 2) * 4 + 0];
+    a.data[(0 * W + 2) * 4 + 0] = NAN;
+    CHECK(img_compare(&a, &b, 0, 3, &lax, &r, err, sizeof err) && r.verdict == 0);
+    a.data[(0 * W + 2) * 4 + 0] = akeep;
+    b.data[(0 * W + 2) * 4 + 0] = INFINITY;
+    CHECK(img_compare(&a, &b, 0, 3, &lax, &r, err, sizeof err) && r.verdict == 2);
+    b.data[(0 * W + 2) * 4 + 0] = keep;
+  }
   /* the heat map: brightest where the error is, inferno's near-black elsewhere */
   img_buf heat;
   CHECK_MSG(img_diff_heat(&a, &b, 3, 4, 0, &heat, err, sizeof err), "heat: %s", err);
