@@ -44,9 +44,34 @@ static mol_token read_number(mol_lexer *x, size_t start) {
     k.t = TK_ERROR;
     return k;
   }
-  memcpy(buf, s + start, n);
-  buf[n] = '\0';
-  k.num = strtof(buf, NULL);
+  /* Fast path, bit-identical to strtof: a mantissa below 2^24 and a power of ten up to 10^10
+   * are both exact floats, and their quotient computed in double then rounded to float is the
+   * correctly rounded float quotient (double has more than 2·24 + 2 bits), i.e. the decimal. */
+  static const double pow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10};
+  uint32_t m = 0;
+  int frac = -1, digits = 0;
+  bool fast = true;
+  for (size_t i = start; i < digits_end && fast; i++) {
+    if (s[i] == '.') {
+      frac = 0;
+      continue;
+    }
+    if (m == 0 && s[i] == '0') { /* leading zeros do not count */
+      if (frac >= 0) frac++;
+      continue;
+    }
+    m = m * 10u + (uint32_t)(s[i] - '0');
+    digits++;
+    if (frac >= 0) frac++;
+    fast = digits <= 7 && frac <= 10;
+  }
+  if (fast) {
+    k.num = (float)((double)m / pow10[frac > 0 ? frac : 0]);
+  } else {
+    memcpy(buf, s + start, n);
+    buf[n] = '\0';
+    k.num = strtof(buf, NULL);
+  }
   x->pos = p;
   return k;
 }
