@@ -56,6 +56,7 @@ int main(int argc, char **argv) {
   rt_options o;
   rt_options_defaults(&o);
   o.width = quick ? 480 : 1920, o.height = quick ? 270 : 1080, o.spp = 16, o.threads = threads;
+  if (argc > 4 && strcmp(argv[4], "noground") == 0) o.ground = false; /* (d): the tutorial has no ground */
   rt_renderer *r = rt_renderer_create(&o, NULL, 0, &d);
   if (!r) return 1;
   rt_film film;
