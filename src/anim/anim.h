@@ -11,11 +11,7 @@
 #include "arena.h"
 #include "diag.h"
 #include "pack.h"
-/* scenefile.h's header comment trips -Wcomment (requested fix: requests-scene.md) */
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wcomment"
 #include "scenefile.h"
-#pragma GCC diagnostic pop
 
 /* ---- the per-frame result ------------------------------------------------------------- */
 
