@@ -191,6 +191,16 @@ static int brace_balance(const char *s) {
   return b;
 }
 
+typedef struct stmt_chunk {
+  const cJSON *first;
+  char *text; /* malloc'd */
+} stmt_chunk;
+
+/* Statement lists. The entries of one list share their temps (vanilla pig.entity.json sets
+ * t.variant in one pre_animation entry and reads it in the next), and a { } block may span
+ * entries (husk.entity.json): the whole list is compiled as ONE program. Each brace-balanced
+ * chunk is first compiled on its own into a scratch sink, so a syntax error is reported at its
+ * own entry's position and only that chunk is dropped. */
 const mol_program **scn_statements_read(scn_load *L, const cJSON *v, int *n, bool skip_commands) {
   *n = 0;
   if (!v) return NULL;
@@ -200,8 +210,14 @@ const mol_program **scn_statements_read(scn_load *L, const cJSON *v, int *n, boo
     return NULL;
   }
   int cap = cJSON_IsArray(v) ? cJSON_GetArraySize(v) : 1;
-  const mol_program **out = MR_ARENA_NEW(L->arena, const mol_program *, cap > 0 ? cap : 1);
-  if (!out) return NULL;
+  const mol_program **out = MR_ARENA_NEW(L->arena, const mol_program *, 1);
+  stmt_chunk *chunks = calloc((size_t)(cap > 0 ? cap : 1), sizeof *chunks);
+  if (!out || !chunks) {
+    free(chunks);
+    return out;
+  }
+  int nc = 0;
+  size_t total = 0;
   const cJSON *c = cJSON_IsArray(v) ? v->child : v;
   while (c) {
     if (!cJSON_IsString(c)) {
@@ -216,37 +232,72 @@ const mol_program **scn_statements_read(scn_load *L, const cJSON *v, int *n, boo
       c = cJSON_IsArray(v) ? c->next : NULL;
       continue;
     }
-    /* a block opened in one entry continues in the following ones (vanilla husk.entity.json
-     * pre_animation: "(v.x) ? {", "  t.a = 1;", "};"): join until the braces balance */
-    const cJSON *first = c;
-    int bal = brace_balance(c->valuestring);
+    if (!*s) { /* an empty entry */
+      c = cJSON_IsArray(v) ? c->next : NULL;
+      continue;
+    }
     const cJSON *last = c;
-    size_t total = strlen(c->valuestring);
+    int bal = brace_balance(c->valuestring);
+    size_t len = strlen(c->valuestring);
     while (bal > 0 && cJSON_IsArray(v) && last->next && cJSON_IsString(last->next)) {
       last = last->next;
-      total += 1 + strlen(last->valuestring);
+      len += 1 + strlen(last->valuestring);
       bal += brace_balance(last->valuestring);
     }
-    const mol_program *p;
-    if (last == first) {
-      p = scn_compile(L, c, c->valuestring);
-    } else {
-      char *buf = malloc(total + 1);
-      if (!buf) return out;
-      size_t o = 0;
-      for (const cJSON *k = first;; k = k->next) {
-        size_t m = strlen(k->valuestring);
-        memcpy(buf + o, k->valuestring, m);
-        o += m;
-        if (k == last) break;
-        buf[o++] = ' ';
-      }
-      buf[o] = 0;
-      p = scn_compile(L, first, buf);
-      free(buf);
+    char *buf = malloc(len + 1);
+    if (!buf) break;
+    size_t o = 0;
+    for (const cJSON *k = c;; k = k->next) {
+      size_t m = strlen(k->valuestring);
+      memcpy(buf + o, k->valuestring, m);
+      o += m;
+      if (k == last) break;
+      buf[o++] = ' ';
     }
-    if (p) out[(*n)++] = p;
+    buf[o] = 0;
+    chunks[nc++] = (stmt_chunk){c, buf};
+    total += o + 2;
     c = cJSON_IsArray(v) ? last->next : NULL;
   }
+  if (nc == 1) {
+    const mol_program *p = scn_compile(L, chunks[0].first, chunks[0].text);
+    if (p) out[(*n)++] = p;
+  } else if (nc > 1) {
+    mr_arena scratch;
+    mr_arena_init(&scratch, 4096);
+    mr_diags sd;
+    mr_diags_init(&sd);
+    sd.strict = L->diags->strict;
+    char *joined = malloc(total + 1);
+    size_t o = 0;
+    const cJSON *origin = NULL;
+    for (int i = 0; i < nc && joined; i++) {
+      scn_load S = *L;
+      S.arena = &scratch;
+      S.diags = &sd;
+      if (!scn_compile(&S, chunks[i].first, chunks[i].text)) {
+        mr_diags_append(L->diags, &sd); /* the chunk's own errors, at its own position */
+        continue;
+      }
+      mr_diags_clear(&sd); /* warnings come again from the joined compile */
+      if (!origin) origin = chunks[i].first;
+      size_t m = strlen(chunks[i].text);
+      while (m && (chunks[i].text[m - 1] == ' ' || chunks[i].text[m - 1] == '\t')) m--;
+      memcpy(joined + o, chunks[i].text, m);
+      o += m;
+      if (m && chunks[i].text[m - 1] != ';') joined[o++] = ';';
+      joined[o++] = ' ';
+    }
+    if (joined && origin) {
+      joined[o] = 0;
+      const mol_program *p = scn_compile(L, origin, joined);
+      if (p) out[(*n)++] = p;
+    }
+    free(joined);
+    mr_diags_fini(&sd);
+    mr_arena_fini(&scratch);
+  }
+  for (int i = 0; i < nc; i++) free(chunks[i].text);
+  free(chunks);
   return out;
 }
