@@ -161,7 +161,43 @@ typedef struct rt_job {
   atomic_int tid;
   pthread_mutex_t lock;
   bool bare;                 /* benchmark: trace the same ray mix without shading */
+  bool cull;                 /* pixels outside [cx0,cx1]×[cy0,cy1] cannot see anything: skip them */
+  float cx0, cx1, cy0, cy1;
 } rt_job;
+
+/* Empty-space skipping for camera rays: with no ground, no rect lights and an invisible
+ * background, a camera ray that misses the projected bounds of the posed geometry misses
+ * everything, so such pixels are exactly 0 without tracing. Conservative: off when a corner
+ * lies behind the camera. */
+static void screen_bounds(rt_job *J) {
+  const rt_renderer *r = J->r;
+  const rt_camera *c = J->cam;
+  J->cull = false;
+  if (!r->has_bounds || r->has_ground || r->o.background_visible) return;
+  for (int i = 0; i < r->n_lights; i++)
+    if (r->lights[i].kind == SCN_LIGHT_RECT) return;
+  float W = (float)r->o.width, H = (float)r->o.height, aspect = W / H;
+  v3 E = v3_from(c->eye), F = v3_from(c->forward), R = v3_from(c->right), U = v3_from(c->up);
+  float t = c->tan_half_ > 0 ? c->tan_half_ : tanf(c->fov_deg * 0.5f * (RT_PI / 180.0f));
+  float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f;
+  for (int k = 0; k < 8; k++) {
+    v3 q = v3_make(k & 1 ? r->bmax[0] : r->bmin[0], k & 2 ? r->bmax[1] : r->bmin[1], k & 4 ? r->bmax[2] : r->bmin[2]);
+    v3 rel = v3_sub(q, E);
+    float z = v3_dot(rel, F), x, y;
+    if (c->kind == SCN_CAM_ORTHOGRAPHIC) {
+      float hh = c->ortho_height * 0.5f;
+      x = v3_dot(rel, R) / (hh * aspect), y = v3_dot(rel, U) / hh;
+    } else {
+      if (z <= 1e-3f) return;
+      x = v3_dot(rel, R) / (z * t * aspect), y = v3_dot(rel, U) / (z * t);
+    }
+    float sx = (x + 1.0f) * 0.5f * W, sy = (1.0f - y) * 0.5f * H;
+    x0 = fminf(x0, sx), x1 = fmaxf(x1, sx), y0 = fminf(y0, sy), y1 = fmaxf(y1, sy);
+  }
+  float m = r->o.filter_radius + 2.0f; /* filter footprint + rounding slack, in pixels */
+  J->cx0 = x0 - m, J->cx1 = x1 + m, J->cy0 = y0 - m, J->cy1 = y1 + m;
+  J->cull = true;
+}
 
 static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t si, px_acc *acc) {
   const rt_renderer *r = J->r;
@@ -377,6 +413,14 @@ static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
   for (int y = y0; y < y1; y++)
     for (int x = x0; x < x1; x++) {
       size_t i = (size_t)y * f->width + x;
+      if (J->cull && (x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1)) {
+        memset(&f->rgba[i * 4], 0, sizeof(float) * 4);
+        if (f->albedo) memset(&f->albedo[i * 3], 0, sizeof(float) * 3);
+        if (f->normal) memset(&f->normal[i * 3], 0, sizeof(float) * 3);
+        if (f->depth) f->depth[i] = 0;
+        if (f->id) f->id[i * 2] = f->id[i * 2 + 1] = 0;
+        continue;
+      }
       game_out g;
       bool need_game = r->o.look == RT_LOOK_GAME || (f->aovs & (RT_AOV_ALBEDO | RT_AOV_NORMAL | RT_AOV_DEPTH | RT_AOV_ID));
       if (need_game) {
@@ -487,6 +531,7 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
   /* the lights of this frame, turned with a turntable camera (once, not per ray) */
   for (int i = 0; i < r->n_lights; i++) r->lights[i].dir_frame = rt_rot_y(r->lights[i].dir, cam->light_rot_deg);
   J.r = r, J.cam = cam, J.film = film, J.bare = bare;
+  if (!bare) screen_bounds(&J);
   J.tiles_x = (r->o.width + TILE - 1) / TILE;
   J.tiles_y = (r->o.height + TILE - 1) / TILE;
   J.n_tiles = J.tiles_x * J.tiles_y;

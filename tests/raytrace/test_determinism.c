@@ -103,6 +103,50 @@ int main(void) {
   if (alone && seq) CHECK(memcmp(alone, seq, sizeof(float) * 4 * S * S) == 0);
   if (alone && other) CHECK(memcmp(alone, other, sizeof(float) * 4 * S * S) != 0);
   free(alone), free(seq), free(other);
+
+  /* empty-space skipping of camera rays (no ground, invisible background) changes nothing:
+   * the same frame with a visible background (which turns the skipping off) under a sun the
+   * camera does not see is identical */
+  {
+    mr_diags d;
+    mr_diags_init(&d);
+    scn_light sun;
+    memset(&sun, 0, sizeof sun);
+    sun.kind = SCN_LIGHT_SUN, sun.intensity = 2, sun.angle_deg = 5;
+    sun.color[0] = sun.color[1] = sun.color[2] = 1;
+    sun.direction[0] = -0.3f, sun.direction[1] = 1, sun.direction[2] = 0.2f;
+    float *img2[2] = {0};
+    for (int k = 0; k < 2; k++) {
+      rt_options o;
+      rt_options_defaults(&o);
+      o.width = 64, o.height = 48, o.spp = 4, o.ground = false, o.background_visible = k == 1, o.threads = 2;
+      rt_renderer *r = rt_renderer_create(&o, &sun, 1, &d);
+      pose(m, 2);
+      const anim_frame *fr = &m->frame;
+      rt_film film;
+      rt_film_init(&film, 64, 48, 0);
+      float lo[3], hi[3];
+      scn_camera cd;
+      memset(&cd, 0, sizeof cd);
+      cd.auto_frame = true, cd.margin = 0.3f, cd.fov_deg = 30, cd.elevation_deg = 20, cd.azimuth_deg = 35;
+      rt_camera cam;
+      if (r && rt_renderer_begin_frame(r, &fr, 1, 2, &d) && rt_renderer_bounds(r, lo, hi)) {
+        rt_camera_setup(&cd, 2, lo, hi, 64.0f / 48.0f, &cam);
+        if (rt_renderer_render(r, &cam, &film, &d)) {
+          img2[k] = malloc(sizeof(float) * 4 * 64 * 48);
+          memcpy(img2[k], film.rgba, sizeof(float) * 4 * 64 * 48);
+        }
+        if (k == 0) CHECK(rt_renderer_stats(r)->camera_rays < 64u * 48u * 4u); /* some pixels were skipped */
+      }
+      rt_film_fini(&film);
+      rt_renderer_destroy(r);
+    }
+    CHECK(img2[0] && img2[1]);
+    if (img2[0] && img2[1]) CHECK(memcmp(img2[0], img2[1], sizeof(float) * 4 * 64 * 48) == 0);
+    free(img2[0]), free(img2[1]);
+    CHECK_INT(d.n_errors, 0);
+    mr_diags_fini(&d);
+  }
   fx_free(m);
   free(m);
   return check_summary("raytrace.determinism");
