@@ -59,8 +59,8 @@ typedef struct scn_entity {
   int n_anims;
   scn_animate_entry *animate;    /* the root list (scripts.animate, else legacy animation_controllers) */
   int n_animate;
-  const mol_program **initialize;
-  int n_initialize;
+  const mol_program **initialize; /* a statement list is ONE program (entries joined: temps carry over), */
+  int n_initialize;               /* so n_initialize / n_pre_animation are 0 or 1 */
   const mol_program **pre_animation;
   int n_pre_animation;
   const mol_program *scale;      /* NULL = 1 */
