@@ -191,8 +191,11 @@ mol_program *molK_finish(mol_fs *fs, const mol_symtab *syms, mr_arena *arena, co
   p->side_effects = fs->side_effects;
   p->source = source;
   if (!finish_temp_pairs(fs, arena, p)) return NULL;
-  /* a program that is one constant and a return is a constant */
-  if (p->ncode == 2 && MOL_OP(code[1]) == OP_RET) {
+  /* a program that is one constant and a return is a constant; so is a bare RET0 (`1;`) */
+  if (p->ncode == 1 && MOL_OP(code[0]) == OP_RET0) {
+    p->is_const = true;
+    p->const_value = mol_num(0.0f);
+  } else if (p->ncode == 2 && MOL_OP(code[1]) == OP_RET) {
     if (MOL_OP(code[0]) == OP_PUSHK) {
       p->is_const = true;
       p->const_value = mol_num(k[MOL_ARG(code[0])]);

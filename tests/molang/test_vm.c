@@ -74,6 +74,8 @@ static void folding(mt_env *e) {
   p = mt_compile(e, "(2 + 3) * 4 - math.pi * 0");
   CHECK(p && mol_program_constant(p, &k) && k == 20.0f);
   CHECK(mt_compile(e, "12.5") && mol_program_constant(mt_compile(e, "12.5"), &k) && k == 12.5f);
+  CHECK(mol_program_constant(mt_compile(e, "1; 2;"), &k) && k == 0.0f); /* complex, no return: 0 */
+  CHECK(!mol_program_constant(mt_compile(e, "q.add(1, 2); 2;"), &k)); /* a query call is not dropped */
 }
 
 static void names(mt_env *e) {
