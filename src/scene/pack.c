@@ -105,9 +105,15 @@ static bool ends_json(const char *name) {
 }
 
 /* Every *.json below root/rel, recursively; symlinks leaving the root are refused. */
-static void walk(scn_pack *p, const char *root, const char *rel, int depth, file_list *out) {
+static void walk(scn_pack *p, const char *root, const char *rel, int depth, file_list *out, dev_t *devs, ino_t *inos) {
   char dir[SCN_MAX_PATH];
   snprintf(dir, sizeof dir, "%s/%s", root, rel);
+  struct stat ds;
+  if (stat(dir, &ds) != 0) return;
+  for (int i = 0; i < depth; i++) /* a symlink back to an ancestor folder: do not loop */
+    if (devs[i] == ds.st_dev && inos[i] == ds.st_ino) return;
+  devs[depth] = ds.st_dev;
+  inos[depth] = ds.st_ino;
   DIR *d = opendir(dir);
   if (!d) return;
   struct dirent *de;
@@ -133,7 +139,7 @@ static void walk(scn_pack *p, const char *root, const char *rel, int depth, file
                  SCN_MAX_DIR_DEPTH);
         continue;
       }
-      walk(p, root, sub, depth + 1, out);
+      walk(p, root, sub, depth + 1, out, devs, inos);
     } else if (S_ISREG(st.st_mode) && ends_json(de->d_name)) {
       if (out->n >= SCN_MAX_FILES) {
         mr_error(p->diags, SCN_E_LIMIT, &(mr_loc){.file = full}, "more than %d files in one folder tree (limit)",
@@ -407,7 +413,9 @@ scn_pack *scn_pack_open_ex(const char *const *dirs, int n_dirs, const scn_pack_o
     read_manifest(p, k);
     for (int kd = 0; kd < K_KINDS; kd++) {
       file_list fl = {0};
-      walk(p, p->roots[k], kind_dir[kd], 0, &fl);
+      dev_t devs[SCN_MAX_DIR_DEPTH + 1];
+      ino_t inos[SCN_MAX_DIR_DEPTH + 1];
+      walk(p, p->roots[k], kind_dir[kd], 0, &fl, devs, inos);
       if (fl.n > 1) qsort(fl.rel, (size_t)fl.n, sizeof *fl.rel, str_cmp); /* deterministic: sorted relative paths */
       for (int f = 0; f < fl.n; f++) {
         load_file(p, k, (kind)kd, fl.rel[f]);

@@ -419,6 +419,8 @@ static void test_symlinks(void) {
   snprintf(path, sizeof path, "%s/textures/evil.png", root);
   snprintf(target, sizeof target, "%s/base/textures/pixel.png", PACKS);
   CHECK(symlink(target, path) == 0);
+  snprintf(path, sizeof path, "%s/entity/loop", root); /* a symlink to its own folder: inside, but a cycle */
+  CHECK(symlink(".", path) == 0);
   snprintf(path, sizeof path, "%s/entity/e.json", root);
   FILE *f = fopen(path, "w");
   if (f) {
@@ -440,6 +442,8 @@ static void test_symlinks(void) {
   if (g) CHECK(strstr(g->message, "resolves outside the pack root") != NULL);
   const scn_entity *e = scn_pack_entity(p, "t:e");
   CHECK(e && scn_entity_texture(e, "default")->placeholder);
+  CHECK(find_diag(&d, SCN_W_DUPLICATE_ID, NULL) == NULL); /* entity/loop/e.json was not read again */
+  CHECK(find_diag(&d, SCN_E_LIMIT, NULL) == NULL);
   scn_pack_close(p);
   mr_diags_fini(&d);
 }
