@@ -341,6 +341,23 @@ static int regroup(const img_buf *b, img_buf *out, diff_group *groups) {
   return n_out;
 }
 
+/* Straight-alpha files (PNG, TGA, TIFF … — everything but EXR/HDR) get their main colour
+ * multiplied by A before comparison, as OIIO (and so idiff) reads them: colour under
+ * transparent pixels, unstable after a division by a small coverage, does not count, and PNG
+ * and EXR (premultiplied) inputs are judged alike. Alpha itself is judged on its own. */
+static void premultiply_straight(const char *path, img_buf *b) {
+  if (ends_with_ci(path, ".exr") || ends_with_ci(path, ".hdr")) return;
+  int a = -1;
+  for (int c = 0; c < b->nchannels && c < IMG_MAX_NAMED; c++)
+    if (strcmp(b->channel_names[c], "A") == 0) a = c;
+  if (a < 0) return;
+  size_t np = (size_t)b->width * b->height;
+  for (int c = 0; c < b->nchannels && c < IMG_MAX_NAMED; c++) {
+    if (c == a || strchr(b->channel_names[c], '.')) continue;
+    for (size_t p = 0; p < np; p++) b->data[p * b->nchannels + c] *= b->data[p * b->nchannels + a];
+  }
+}
+
 static const diff_group *find_group(const diff_case *c, const char *name) {
   for (int i = 0; i < c->n_groups; i++)
     if (strcmp(c->g[i].name, name) == 0) return &c->g[i];
@@ -570,6 +587,8 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
                rb.width, rb.height, cn[1]);
       mr_error(&r->ctx->diags, DIFF_E_MISMATCH, &ln, "images differ in size or channels: %s", c->msg);
     } else {
+      premultiply_straight(c->new_path, &na);
+      premultiply_straight(c->ref_path, &rb);
       int ng = regroup(&na, &a, c->g);
       diff_group gb[DIFF_MAX_GROUPS];
       int ngb = regroup(&rb, &b, gb);

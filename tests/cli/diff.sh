@@ -50,12 +50,19 @@ expect 0 "under hardfail" -- "$M" diff b.png a.png --fail 0.004 --failpercent 50
 # warnings are opt-in and still pass
 expect 0 "warn" -- "$M" diff b.png a.png --fail 0.5 --warn 0.1
 has "^WARN *b.png"
-# alpha-only change: colour identical, alpha fails at (5, 6)
+# alpha-only change (same stored colour, alpha 1 → 0 at (5, 6)): the alpha group fails there;
+# PNG colour is compared premultiplied, so the colour group sees the pixel vanish too
 expect 1 "alpha only" -- "$M" diff c.png a.png --fail 0.004
-has "colour: identical"
 has "alpha:  mean .* max 1 @ (5, 6)"
+has "colour: mean .* max 0.502 @ (5, 6)"
 # alpha judged on its own thresholds
-expect 0 "alpha own threshold" -- "$M" diff c.png a.png --fail 0.004 --alpha-fail 1
+expect 1 "alpha own threshold, colour still fails" -- "$M" diff c.png a.png --fail 0.004 --alpha-fail 1
+expect 0 "alpha own threshold" -- "$M" diff c.png a.png --fail 0.6 --alpha-fail 1
+# colour under fully transparent pixels does not count (stored as is: straight alpha)
+oiiotool --pattern constant:color=0.9,0.1,0.1,0 4x4 4 --attrib oiio:UnassociatedAlpha 1 -d uint8 -o t0.png \
+  --pattern constant:color=0.1,0.9,0.1,0 4x4 4 --attrib oiio:UnassociatedAlpha 1 -d uint8 -o t1.png
+expect 0 "transparent colour ignored" -- "$M" diff t0.png t1.png
+has "colour: identical"
 # EXR in linear values
 expect 0 "exr within fail" -- "$M" diff e2.exr e1.exr --fail 0.004
 expect 1 "exr over fail" -- "$M" diff e2.exr e1.exr --fail 0.0005
@@ -91,10 +98,13 @@ has "exit codes"
 # --- difference image: colour | alpha side by side ------------------------------------
 expect 1 "diff image" -- "$M" diff c.png a.png --fail 0.004 --diff-image d.png
 if [ -f d.png ] && oiiotool --info d.png | grep -q "128 x  *48, 3 channel"; then ok; else bad "d.png not 128x48 RGB"; fi
-# the alpha half is inferno's top, sRGB (252, 255, 164), at (64+5, 6); the colour half black
+# both halves are inferno's top, sRGB (252, 255, 164), at the changed pixel (5, 6) / (64+5, 6)
+# (the colour vanished with the alpha) and inferno's bottom (0, 0, 4) elsewhere
 oiiotool --dumpdata d.png > dump.txt
 has "Pixel (69, 6): 25[0-9] 25[0-9] 16[0-9] " dump.txt
-has "Pixel (5, 6): 0 0 [0-9] " dump.txt
+has "Pixel (5, 6): 25[0-9] 25[0-9] 16[0-9] " dump.txt
+has "Pixel (0, 0): 0 0 [0-9] " dump.txt
+has "Pixel (70, 6): 0 0 [0-9] " dump.txt
 
 # --- sequences --------------------------------------------------------------------------
 mkdir -p new ref
