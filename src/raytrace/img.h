@@ -93,7 +93,8 @@ typedef struct img_compare_opts {
 
 typedef struct img_compare_result {
   double mean_error, rms_error, psnr, max_error;
-  int max_x, max_y, max_c;        /* where max_error is */
+  int max_x, max_y, max_c;        /* where max_error is (max_c: channel index in the image);
+                                     -1 when nothing differs */
   long long n_warn, n_fail;       /* pixels over warn / fail thresholds */
   long long n_pixels;
   int verdict;                    /* 0 pass, 1 warn (still passes), 2 fail */
