@@ -525,7 +525,12 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
     lp = lights, n_lights = 1;
   }
 
-  /* 5. renderer (validates sizes, spp, env maps: exit 3) and output folder, before any work */
+  /* 5. renderer (validates sizes, spp, env maps: exit 3) and output folder, before any work;
+   * the progress callback runs on render threads under the renderer's lock */
+  progress pg = {.tty = isatty(STDERR_FILENO) && !ctx->quiet, .quiet = ctx->quiet, .spp = o.look == RT_LOOK_PATH ? o.spp : 1,
+                 .last_pct = -1};
+  o.progress = progress_tiles;
+  o.progress_user = &pg;
   r = rt_renderer_create(&o, lp, n_lights, d);
   if (!r) {
     rc = MR_EXIT_INPUT;
@@ -616,21 +621,11 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   }
 
   /* 8. frames */
-  progress pg = {.tty = isatty(STDERR_FILENO) && !ctx->quiet, .quiet = ctx->quiet, .spp = o.look == RT_LOOK_PATH ? o.spp : 1,
-                 .t0 = now_s(), .last_pct = -1};
+  pg.t0 = now_s();
   int todo = 0;
   for (int i = 0; i < n_frames; i++)
     if (j->shard_n <= 1 || i % j->shard_n == j->shard_k) todo++;
   pg.n_frames = todo > 0 ? todo : 1;
-  /* the progress callback runs on render threads under the renderer's lock */
-  rt_renderer_destroy(r);
-  o.progress = progress_tiles;
-  o.progress_user = &pg;
-  r = rt_renderer_create(&o, lp, n_lights, d);
-  if (!r) {
-    rc = MR_EXIT_INPUT;
-    goto done;
-  }
   int done_frames = 0;
   for (int fi = 0; fi < n_frames; fi++) {
     if (j->shard_n > 1 && fi % j->shard_n != j->shard_k) continue;
