@@ -18,7 +18,11 @@ static int wrap(int x, int n) { return ((x % n) + n) % n; }
 void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
               float out[4]) {
   if (!t || !t->image.rgba || t->image.width <= 0 || t->image.height <= 0) {
-    out[0] = out[1] = out[2] = out[3] = 1.0f;
+    /* a slot without pixels (the render controller named a texture the entity lacks): the
+     * same magenta/black checker scene uses for missing files, 16 cells across the UV square */
+    float fu = floorf(u * 16.0f), fv = floorf(v * 16.0f);
+    int odd = isfinite(fu) && isfinite(fv) ? ((int)fmodf(fabsf(fu + fv), 2.0f)) : 0;
+    out[0] = odd ? 0.0f : 1.0f, out[1] = 0.0f, out[2] = odd ? 0.0f : 1.0f, out[3] = 1.0f;
     return;
   }
   int w = t->image.width, h = t->image.height;
