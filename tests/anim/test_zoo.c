@@ -152,6 +152,13 @@ static void test_signal(void) {
   run_end(&r);
 }
 
+static int material_kind(run *r, const char *bone_name) {
+  const anim_bone *b = bone(r, bone_name);
+  const anim_layer *l = layer0(r);
+  CHECK(b->material >= 0 && b->material < l->n_materials);
+  return b->material >= 0 && b->material < l->n_materials ? (int)l->materials[b->material].kind : -1;
+}
+
 /* crate: the render controller's geometry array by query.variant, with inheritance (§3.2). */
 static void test_crate(void) {
   const char *want[] = {"geometry.mobrender.crate", "geometry.mobrender.crate.open", "geometry.mobrender.crate.empty",
@@ -177,19 +184,15 @@ static void test_crate(void) {
           CHECK(bone(&r, "lid")->visible);
         }
       }
+      /* material array by variant, the latch always default (the later rule wins) */
+      CHECK_INT(material_kind(&r, "base"), v == 1 ? ANIM_MAT_ALPHATEST : ANIM_MAT_OPAQUE);
+      CHECK_INT(material_kind(&r, "latch"), ANIM_MAT_OPAQUE);
       /* the bob (legacy animation_controllers root list) moves the base: at t=0 sin(0) = 0 */
       CHECK_NEAR(bone(&r, "base")->local_position[1], 0, 1e-4);
     }
     if (run_frame(&r, 20)) CHECK_NEAR(bone(&r, "base")->local_position[1], 1.5, 1e-3); /* |sin 90°|·1.5 */
     run_end(&r);
   }
-}
-
-static int material_kind(run *r, const char *bone_name) {
-  const anim_bone *b = bone(r, bone_name);
-  const anim_layer *l = layer0(r);
-  CHECK(b->material >= 0 && b->material < l->n_materials);
-  return b->material >= 0 && b->material < l->n_materials ? (int)l->materials[b->material].kind : -1;
 }
 
 /* lantern: materials by wildcard (last match wins, case-insensitive), visibility, colours. */
