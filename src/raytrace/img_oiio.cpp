@@ -20,7 +20,16 @@
 
 extern "C" {
 #include "img.h"
+#include "img_module.h"
 }
+
+// Built as the module mobrender_oiio.so (MR_IMG_MODULE), the img_* functions stay inside it
+// (hidden) and only the entry table is exported; otherwise they are img.h's functions.
+#ifdef MR_IMG_MODULE
+#define IMG_EXPORT __attribute__((visibility("hidden")))
+#else
+#define IMG_EXPORT
+#endif
 
 using namespace OIIO;
 
@@ -265,14 +274,14 @@ void copy_str(char *dst, size_t n, const std::string &s) {
 
 extern "C" {
 
-void img_buf_free(img_buf *b) {
+IMG_EXPORT void img_buf_free(img_buf *b) {
   if (!b) return;
   free(b->data);
   b->data = nullptr;
   b->width = b->height = b->nchannels = 0;
 }
 
-bool img_write(const char *path, int width, int height, const img_layer *layers, int n_layers,
+IMG_EXPORT bool img_write(const char *path, int width, int height, const img_layer *layers, int n_layers,
                const img_meta *meta, const char *exr_compression, char *err, size_t errsize) {
   try {
     if (!path || !layers || n_layers < 1 || width < 1 || height < 1) {
@@ -292,7 +301,7 @@ bool img_write(const char *path, int width, int height, const img_layer *layers,
   return false;
 }
 
-bool img_read(const char *path, bool linearize, img_buf *out, char *err, size_t errsize) {
+IMG_EXPORT bool img_read(const char *path, bool linearize, img_buf *out, char *err, size_t errsize) {
   if (out) memset(out, 0, sizeof *out);
   try {
     if (!path || !out) {
@@ -351,7 +360,7 @@ bool img_read(const char *path, bool linearize, img_buf *out, char *err, size_t 
   return false;
 }
 
-bool img_read_info(const char *path, img_info *out, char *err, size_t errsize) {
+IMG_EXPORT bool img_read_info(const char *path, img_info *out, char *err, size_t errsize) {
   if (out) memset(out, 0, sizeof *out);
   try {
     if (!path || !out) {
@@ -407,7 +416,7 @@ bool img_read_info(const char *path, img_info *out, char *err, size_t errsize) {
   return false;
 }
 
-bool img_compare(const img_buf *a, const img_buf *b, int c0, int c1, const img_compare_opts *o,
+IMG_EXPORT bool img_compare(const img_buf *a, const img_buf *b, int c0, int c1, const img_compare_opts *o,
                  img_compare_result *r, char *err, size_t errsize) {
   try {
     if (!o || !r) {
@@ -455,7 +464,7 @@ bool img_compare(const img_buf *a, const img_buf *b, int c0, int c1, const img_c
   return false;
 }
 
-bool img_diff_heat(const img_buf *a, const img_buf *b, int c0, int c1, float scale, img_buf *out, char *err,
+IMG_EXPORT bool img_diff_heat(const img_buf *a, const img_buf *b, int c0, int c1, float scale, img_buf *out, char *err,
                    size_t errsize) {
   if (out) memset(out, 0, sizeof *out);
   try {
@@ -514,5 +523,13 @@ bool img_diff_heat(const img_buf *a, const img_buf *b, int c0, int c1, float sca
   }
   return false;
 }
+
+#ifdef MR_IMG_MODULE
+__attribute__((visibility("default"))) const img_module_table *mr_img_module_table(void) {
+  static const img_module_table t = {IMG_MODULE_ABI, sizeof(img_buf), sizeof(img_info), sizeof(img_compare_result),
+                                     img_write, img_read, img_read_info, img_compare, img_diff_heat};
+  return &t;
+}
+#endif
 
 } // extern "C"

@@ -1,0 +1,26 @@
+/* img_module — the seam between img.h's functions and their OpenImageIO implementation when
+ * that is built as a separately loaded module (mobrender_oiio.so, MR_IMG_LAZY): a table of
+ * entry points the module hands to the loader (img_load.c). Never included by callers of img.h. */
+#ifndef MR_IMG_MODULE_H
+#define MR_IMG_MODULE_H
+
+#include "img.h"
+
+#define IMG_MODULE_ABI 1 /* bump when img.h's structs or these signatures change */
+
+typedef struct img_module_table {
+  int abi;               /* IMG_MODULE_ABI of the module */
+  size_t sizeof_buf, sizeof_info, sizeof_result; /* layout check against the loader's img.h */
+  bool (*write)(const char *, int, int, const img_layer *, int, const img_meta *, const char *, char *, size_t);
+  bool (*read)(const char *, bool, img_buf *, char *, size_t);
+  bool (*read_info)(const char *, img_info *, char *, size_t);
+  bool (*compare)(const img_buf *, const img_buf *, int, int, const img_compare_opts *, img_compare_result *,
+                  char *, size_t);
+  bool (*diff_heat)(const img_buf *, const img_buf *, int, int, float, img_buf *, char *, size_t);
+} img_module_table;
+
+/* The one symbol the module exports. */
+#define IMG_MODULE_ENTRY "mr_img_module_table"
+typedef const img_module_table *(*img_module_entry_fn)(void);
+
+#endif
