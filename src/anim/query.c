@@ -288,11 +288,22 @@ static const struct {
     {"get_name", q_empty_string},
 };
 
+/* Entity properties the offline entity has unless the caller sets them: the climate variant that
+ * pig, cow, chicken and egg select their textures by (their pre_animation maps 'temperate' → 0,
+ * 'warm' → 1, anything else → 2 ("cold"), so an unset property would pick the cold skin) [infer:
+ * temperate is the variant of the biome-less default]. */
+static const struct {
+  const char *name, *value;
+} property_defaults[] = {
+    {"minecraft:climate_variant", "temperate"},
+};
+#define N_PROPERTY_DEFAULTS ((int)(sizeof property_defaults / sizeof property_defaults[0]))
+
 /* Builds qtab/qval/qstr for every query id of the symtab, applying `overrides`. */
 bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov);
 bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
   /* ids for the overrides first, so the table covers them; "query.x(arg)" is a per-argument setting */
-  I->call_ov = calloc((size_t)n_ov + 1, sizeof *I->call_ov);
+  I->call_ov = calloc((size_t)n_ov + 1 + N_PROPERTY_DEFAULTS, sizeof *I->call_ov);
   if (!I->call_ov) return false;
   for (int i = 0; i < n_ov; i++) {
     if (!ov[i].name || strncmp(ov[i].name, "query.", 6) != 0) continue;
@@ -326,6 +337,14 @@ bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
     o->value = ov[i].str ? (mol_value){MOL_STR, 0.0f, mol_symtab_intern(I->syms, ov[i].str, strlen(ov[i].str))}
                          : mol_num(ov[i].value);
     I->n_call_ov++;
+  }
+  /* Built-in entity property defaults, after the caller's (the first match wins). */
+  for (int k = 0; k < N_PROPERTY_DEFAULTS; k++) {
+    anim_call_override *o = &I->call_ov[I->n_call_ov++];
+    o->qid = mol_symtab_query(I->syms, "query.property");
+    o->arg_str = mol_symtab_intern(I->syms, property_defaults[k].name, strlen(property_defaults[k].name));
+    o->value = (mol_value){MOL_STR, 0.0f,
+                           mol_symtab_intern(I->syms, property_defaults[k].value, strlen(property_defaults[k].value))};
   }
   int n = mol_symtab_query_count(I->syms);
   I->n_q = n;

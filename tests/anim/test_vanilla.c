@@ -94,6 +94,34 @@ int main(void) {
   printf("%d entities, %d without a layer at frame 0, %ld warnings in all\n", n, empty, total_warnings);
   CHECK(n > 100);
   CHECK_INT(errors, 0);
+  /* The default climate variant is 'temperate': the pig's pre_animation maps it to index 0 of its
+   * texture array (pig_v3); 'warm' set per argument picks pig_warm. */
+  const char *want[2] = {"textures/entity/pig/pig_v3", "textures/entity/pig/pig_warm"};
+  for (int pass = 0; pass < 2; pass++) {
+    const scn_entity *pig = scn_pack_entity(P, "minecraft:pig");
+    CHECK(pig != NULL);
+    if (!pig) break;
+    scn_override warm = {"query.property('minecraft:climate_variant')", 0.0f, "warm"};
+    scn_scene_entity pl;
+    memset(&pl, 0, sizeof pl);
+    pl.identifier = pl.name = "minecraft:pig";
+    pl.queries = pass ? &warm : NULL;
+    pl.n_queries = pass;
+    mr_diags d;
+    mr_diags_init(&d);
+    anim_options o = {&pl, 20.0f};
+    anim_instance *inst = anim_instance_create(P, pig, &o, &d);
+    anim_frame fr;
+    bool found = false;
+    mr_arena_reset(&arena);
+    if (inst && anim_instance_frame(inst, 0, &arena, &fr, &d))
+      for (int l = 0; l < fr.n_layers; l++)
+        for (int t = 0; t < fr.layers[l].n_textures; t++)
+          if (fr.layers[l].textures[t] && strcmp(fr.layers[l].textures[t]->ref, want[pass]) == 0) found = true;
+    CHECK_MSG(found, "pig (pass %d) uses %s", pass, want[pass]);
+    anim_instance_destroy(inst);
+    mr_diags_fini(&d);
+  }
   CHECK_INT(bad_frames, 0);
   mr_arena_fini(&arena);
   scn_pack_close(P);
