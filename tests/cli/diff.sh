@@ -142,6 +142,8 @@ has "^FAIL *two.png"
 has "^MISSING *three.png"
 has "^PASS *one.png"
 expect 0 "file against folder" -- "$M" diff fa/one.png fb
+expect 1 "folder diff images" -- "$M" diff fa fb --fail 0.004 --diff-image dfold
+[ -f dfold/one.diff.png ] && [ -f dfold/two.diff.png ] && [ ! -e dfold/three.diff.png ] && ok || bad "dfold/*.diff.png"
 
 # --- report and JUnit: one failing, one missing, one passing case ----------------------
 expect 1 "report" -- "$M" diff fa fb --fail 0.004 --report rep --junit j.xml --name zoo
