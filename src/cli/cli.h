@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "diag.h"
+#include "scenefile.h"
 
 /* Documented exit codes (docs/cli.md). */
 enum {
@@ -52,6 +53,11 @@ int cli_usage_error(cli_ctx *ctx, const char *cmd, const char *fmt, ...)
     ;
 /* Exit code for a run whose diagnostics hold errors: MR_EXIT_INPUT, else MR_EXIT_OK. */
 int cli_exit_for_diags(const cli_ctx *ctx);
+
+/* `--set NAME=VALUE` of pose/render/turntable: "query.x=1.5", "v.x='text'", per-argument
+ * "query.property('ns:p')='warm'" → an override with the canonical name (strdup'ed: the caller
+ * frees name and str). False when the text is not NAME=NUMBER or NAME='STRING' for a query./variable. */
+bool cli_parse_set(const char *arg, scn_override *o);
 
 /* Pack-stack options shared by info/pose/turntable/render: --pack DIR (repeatable). */
 #define CLI_MAX_PACKS 64

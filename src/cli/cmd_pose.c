@@ -314,27 +314,6 @@ static int pose_bench(cli_ctx *ctx, scn_pack *pack, int frames, int crowd, const
   return MR_EXIT_OK;
 }
 
-/* "query.x=1.5" / "v.x='text'" → override (canonical name). */
-static bool parse_set(const char *arg, scn_override *o) {
-  const char *eq = strchr(arg, '=');
-  if (!eq || eq == arg) return false;
-  char canon[256];
-  if (mol_canonical_name(arg, (size_t)(eq - arg), canon, sizeof canon) < 0) return false;
-  if (strncmp(canon, "query.", 6) != 0 && strncmp(canon, "variable.", 9) != 0) return false;
-  o->name = strdup(canon);
-  const char *v = eq + 1;
-  size_t n = strlen(v);
-  if (n >= 2 && v[0] == '\'' && v[n - 1] == '\'') {
-    o->str = strndup(v + 1, n - 2);
-    o->value = 0.0f;
-    return o->name && o->str;
-  }
-  char *end;
-  o->value = strtof(v, &end);
-  o->str = NULL;
-  return o->name && end != v && *end == '\0';
-}
-
 int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
   static const struct option opts[] = {
       {"entity", required_argument, NULL, 'e'}, {"pack", required_argument, NULL, 'p'},
@@ -365,7 +344,7 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
       break;
     case 's':
       if (n_sets >= POSE_MAX_SETS) return cli_usage_error(ctx, "pose", "at most %d --set", POSE_MAX_SETS);
-      if (!parse_set(optarg, &sets[n_sets]))
+      if (!cli_parse_set(optarg, &sets[n_sets]))
         return cli_usage_error(ctx, "pose", "--set expects query.NAME=NUMBER or variable.NAME='text', got '%s'", optarg);
       n_sets++;
       break;
