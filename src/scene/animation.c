@@ -205,19 +205,6 @@ static void read_bone_anim(scn_load *L, const cJSON *bj, scn_bone_anim *b, float
   }
 }
 
-/* A Molang program from a string or number field, NULL when absent. */
-static const mol_program *read_program(scn_load *L, const cJSON *v) {
-  if (!v) return NULL;
-  if (cJSON_IsNumber(v)) {
-    char buf[64];
-    snprintf(buf, sizeof buf, "%.9g", v->valuedouble);
-    return scn_compile(L, v, buf);
-  }
-  const char *s = NULL;
-  if (!scn_json_string(L->doc, L->diags, v, &s)) return NULL;
-  return scn_compile(L, v, s);
-}
-
 static const mol_program **read_statements(scn_load *L, const cJSON *v, int *n, bool skip_commands) {
   return scn_statements_read(L, v, n, skip_commands);
 }
@@ -247,9 +234,9 @@ static bool read_animation(scn_load *L, const cJSON *aj, scn_animation *a) {
              a->length);
     a->length = 0;
   }
-  a->anim_time_update = read_program(L, scn_json_get(aj, "anim_time_update"));
-  a->start_delay = read_program(L, scn_json_get(aj, "start_delay"));
-  a->loop_delay = read_program(L, scn_json_get(aj, "loop_delay"));
+  a->anim_time_update = scn_program_read(L, scn_json_get(aj, "anim_time_update"));
+  a->start_delay = scn_program_read(L, scn_json_get(aj, "start_delay"));
+  a->loop_delay = scn_program_read(L, scn_json_get(aj, "loop_delay"));
   const cJSON *bw = scn_json_get(aj, "blend_weight");
   if (bw) scn_expr_read(L, bw, &a->blend_weight);
   scn_json_bool(L->doc, L->diags, scn_json_get(aj, "override_previous_animation"), &a->override_previous);
@@ -387,7 +374,7 @@ static void read_state(scn_load *L, const cJSON *sj, const cJSON *states, scn_st
         for (const cJSON *k = e->child; k; k = k->next) {
           scn_state_anim *sa = &st->anims[st->n_anims++];
           sa->name = scn_lower(L->arena, k->string);
-          sa->weight = read_program(L, k);
+          sa->weight = scn_program_read(L, k);
         }
       } else {
         SCN_DIAG(L, MR_ERROR, SCN_E_TYPE, e, "expected an animation name or {name: weight}, found %s",
@@ -414,7 +401,7 @@ static void read_state(scn_load *L, const cJSON *sj, const cJSON *states, scn_st
                    k->string);
           continue;
         }
-        const mol_program *cond = read_program(L, k);
+        const mol_program *cond = scn_program_read(L, k);
         if (!cond) continue;
         st->transitions[st->n_transitions++] = (scn_transition){target, cond};
       }
@@ -451,7 +438,7 @@ static void read_state(scn_load *L, const cJSON *sj, const cJSON *states, scn_st
       scn_state_variable *sv = &st->variables[st->n_variables++];
       sv->name = mr_arena_strdup(L->arena, canon);
       sv->var_id = mol_symtab_variable(L->syms, canon);
-      sv->input = read_program(L, scn_json_get(v, "input"));
+      sv->input = scn_program_read(L, scn_json_get(v, "input"));
       const cJSON *rc = scn_json_get(v, "remap_curve");
       if (cJSON_IsObject(rc)) sv->curve = read_curve(L, rc, &sv->n_curve);
     }

@@ -109,18 +109,6 @@ static const mol_program **read_stmts(scn_load *L, const cJSON *v, int *n) {
   return scn_statements_read(L, v, n, false);
 }
 
-static const mol_program *read_prog(scn_load *L, const cJSON *v) {
-  if (!v) return NULL;
-  if (cJSON_IsNumber(v)) {
-    char buf[64];
-    snprintf(buf, sizeof buf, "%.9g", v->valuedouble);
-    return scn_compile(L, v, buf);
-  }
-  const char *s = NULL;
-  if (!scn_json_string(L->doc, L->diags, v, &s)) return NULL;
-  return scn_compile(L, v, s);
-}
-
 scn_entity_draft *scn_entity_read(scn_load *L, const cJSON *root, bool attachable) {
   const char *top_key = attachable ? "minecraft:attachable" : "minecraft:client_entity";
   if (!cJSON_IsObject(root)) {
@@ -206,10 +194,10 @@ scn_entity_draft *scn_entity_read(scn_load *L, const cJSON *root, bool attachabl
     scn_json_check_keys(L->doc, L->diags, scripts, known_scripts, "scripts");
     e->initialize = read_stmts(L, scn_json_get(scripts, "initialize"), &e->n_initialize);
     e->pre_animation = read_stmts(L, scn_json_get(scripts, "pre_animation"), &e->n_pre_animation);
-    e->scale = read_prog(L, scn_json_get(scripts, "scale"));
-    e->scale_xyz[0] = read_prog(L, scn_json_get(scripts, "scaleX"));
-    e->scale_xyz[1] = read_prog(L, scn_json_get(scripts, "scaleY"));
-    e->scale_xyz[2] = read_prog(L, scn_json_get(scripts, "scaleZ"));
+    e->scale = scn_program_read(L, scn_json_get(scripts, "scale"));
+    e->scale_xyz[0] = scn_program_read(L, scn_json_get(scripts, "scaleX"));
+    e->scale_xyz[1] = scn_program_read(L, scn_json_get(scripts, "scaleY"));
+    e->scale_xyz[2] = scn_program_read(L, scn_json_get(scripts, "scaleZ"));
     const cJSON *an = scn_json_get(scripts, "animate");
     if (an && !cJSON_IsArray(an)) {
       SCN_DIAG(L, MR_ERROR, SCN_E_TYPE, an, "expected an array of animation names, found %s", scn_json_type_name(an));
@@ -223,7 +211,7 @@ scn_entity_draft *scn_entity_read(scn_load *L, const cJSON *root, bool attachabl
           d->animate[d->n_animate++] = (animate_ref){scn_lower(L->arena, c->valuestring), NULL, scn_where_of(L, c)};
         } else if (cJSON_IsObject(c)) {
           for (const cJSON *k = c->child; k; k = k->next)
-            d->animate[d->n_animate++] = (animate_ref){scn_lower(L->arena, k->string), read_prog(L, k), scn_where_of(L, k)};
+            d->animate[d->n_animate++] = (animate_ref){scn_lower(L->arena, k->string), scn_program_read(L, k), scn_where_of(L, k)};
         } else {
           SCN_DIAG(L, MR_ERROR, SCN_E_TYPE, c, "expected a name or {name: blend}, found %s", scn_json_type_name(c));
         }
@@ -243,7 +231,7 @@ scn_entity_draft *scn_entity_read(scn_load *L, const cJSON *root, bool attachabl
         d->rcs[d->n_rcs++] = (rc_ref){mr_arena_strdup(L->arena, c->valuestring), NULL, scn_where_of(L, c)};
       } else if (cJSON_IsObject(c)) {
         for (const cJSON *k = c->child; k; k = k->next)
-          d->rcs[d->n_rcs++] = (rc_ref){mr_arena_strdup(L->arena, k->string), read_prog(L, k), scn_where_of(L, k)};
+          d->rcs[d->n_rcs++] = (rc_ref){mr_arena_strdup(L->arena, k->string), scn_program_read(L, k), scn_where_of(L, k)};
       } else {
         SCN_DIAG(L, MR_ERROR, SCN_E_TYPE, c, "expected an identifier or {identifier: condition}, found %s",
                  scn_json_type_name(c));

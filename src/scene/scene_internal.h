@@ -155,6 +155,9 @@ int scn_version_cmp(const int a[3], const int b[3]);
 
 /* Compiles one Molang string (NULL on error, pushed). `node` locates it for diagnostics. */
 const mol_program *scn_compile(scn_load *L, const cJSON *node, const char *src);
+/* A Molang program from a string or number field (numbers are printed with %.9g and compiled,
+ * so they fold to constants); NULL when absent or on error (pushed). */
+const mol_program *scn_program_read(scn_load *L, const cJSON *v);
 /* Statements: a string or an array of strings, compiled in order; entries whose braces do not
  * balance are joined with the following ones. skip_commands drops `@s event` / `/command`. */
 const mol_program **scn_statements_read(scn_load *L, const cJSON *v, int *n, bool skip_commands);

@@ -161,6 +161,18 @@ const mol_program *scn_compile(scn_load *L, const cJSON *node, const char *src) 
   return mol_compile(L->syms, L->arena, src, strlen(src), &o, L->diags);
 }
 
+const mol_program *scn_program_read(scn_load *L, const cJSON *v) {
+  if (!v) return NULL;
+  if (cJSON_IsNumber(v)) {
+    char buf[64];
+    snprintf(buf, sizeof buf, "%.9g", v->valuedouble);
+    return scn_compile(L, v, buf);
+  }
+  const char *s = NULL;
+  if (!scn_json_string(L->doc, L->diags, v, &s)) return NULL;
+  return scn_compile(L, v, s);
+}
+
 bool scn_expr_read(scn_load *L, const cJSON *v, scn_expr *out) {
   out->prog = NULL;
   out->value = 0;
