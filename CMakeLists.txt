@@ -86,3 +86,8 @@ set_target_properties(mobrender PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 
 enable_testing()
 add_subdirectory(tests)
+
+# Fuzz targets (fuzz/): always built as corpus-replay tests; libFuzzer binaries with -DMR_FUZZ=ON (clang).
+if(EXISTS ${CMAKE_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
