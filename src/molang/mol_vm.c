@@ -102,11 +102,13 @@ static void copy_members(mol_value *slots, int count, const mol_copy_pair *pr, m
 mol_value mol_eval(const mol_program *p, mol_ctx *c) {
   if (!p) return mol_num(0.0f);
   if (p->is_const) return p->const_value;
-  mol_value stack[MOL_STACK_SIZE];
+  /* stack[0] is never pushed to: top == stack means empty. (Starting at stack - 1 formed a
+   * pointer before the array, undefined behaviour UBSan's bounds check reports: fuzz_molang.) */
+  mol_value stack[MOL_STACK_SIZE + 1];
   mol_value temps[MOL_MAX_TEMPS];
   for (int i = 0; i < p->ntemps; i++)
     temps[i] = c->temp_init && i < c->n_temp_init ? c->temp_init[i] : unset;
-  mol_value *top = stack - 1; /* top of stack; the compiler proved it stays below MOL_STACK_SIZE */
+  mol_value *top = stack; /* top of stack; the compiler proved it stays within MOL_STACK_SIZE pushes */
   const uint32_t *pc = p->code;
   const float *k = p->k;
   const char *const *strs = p->s;
