@@ -2,6 +2,7 @@
  * drafts (scripts compiled, references kept by name with their locations), then resolved against
  * the whole stack: geometry, textures, animations/controllers by short name, render controllers,
  * the root animation list rule (scripts.animate alone, else the legacy animation_controllers). */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,7 +58,7 @@ bool scn_version_parse(const cJSON *v, int out[3]) {
     int i = 0;
     for (const cJSON *c = v->child; c && i < 3; c = c->next, i++) {
       if (!cJSON_IsNumber(c)) return false;
-      out[i] = (int)c->valuedouble;
+      out[i] = scn_clamp_int(c->valuedouble); /* [1, 1e11] must not be undefined behaviour */
     }
     return i > 0;
   }
@@ -67,7 +68,7 @@ bool scn_version_parse(const cJSON *v, int out[3]) {
     char *end;
     long x = strtol(s, &end, 10);
     if (end == s) return i > 0;
-    out[i] = (int)x;
+    out[i] = x > INT_MAX ? INT_MAX : x < INT_MIN ? INT_MIN : (int)x;
     if (*end != '.') return *end == 0;
     s = end + 1;
   }

@@ -149,6 +149,14 @@ typedef struct scn_resolver {
 } scn_resolver;
 /* Resolves every reference (warnings for missing targets) into the final entity. */
 scn_entity *scn_entity_resolve(scn_entity_draft *d, const scn_resolver *r);
+/* A JSON number as an int, saturated to [INT_MIN, INT_MAX] (a bare cast of an out-of-range
+ * double is undefined behaviour; NaN, which JSON cannot hold, gives 0). */
+static inline int scn_clamp_int(double x) {
+  if (!(x == x)) return 0;
+  if (x >= 2147483647.0) return 2147483647;
+  if (x <= -2147483648.0) return -2147483647 - 1;
+  return (int)x;
+}
 /* Parses "1.8.0" / [1,8,0] into out[3]; false if not a version. */
 bool scn_version_parse(const cJSON *v, int out[3]);
 int scn_version_cmp(const int a[3], const int b[3]);

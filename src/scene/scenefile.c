@@ -40,10 +40,17 @@ static bool num(sl *S, const cJSON *o, const char *key, float *out) {
   return true;
 }
 
+/* A "seed" number of object o as unsigned; negatives wrap. Range first: converting an
+ * out-of-range float is undefined behaviour (found by fuzz_scene). */
+static void seed_value(sl *S, const cJSON *o, float seed, unsigned *out) {
+  if (seed >= -2147483648.0f && seed < 4294967296.0f) *out = (unsigned)(int64_t)seed;
+  else ERR(S, scn_json_get(o, "seed"), "\"seed\" must be between -2147483648 and 4294967295, found %g", seed);
+}
+
 static bool integer(sl *S, const cJSON *o, const char *key, int *out, int min) {
   float f;
   if (!num(S, o, key, &f)) return false;
-  if (f != (float)(int)f || f < (float)min) {
+  if (!(f >= (float)min && f < 2147483648.0f) || f != (float)(int)f) { /* range first: (int) of a huge f is UB */
     ERR(S, scn_json_get(o, key), "\"%s\" must be a whole number ≥ %d, found %g", key, min, f);
     return false;
   }
@@ -202,7 +209,7 @@ static bool read_entity(sl *S, const cJSON *v, scn_scene_entity *e) {
     boolean(S, v, "rest_pose", &e->rest_pose);
     if (num(S, v, "anim_time", &e->anim_time)) e->fixed_anim_time = true;
     float seed;
-    if (num(S, v, "seed", &seed)) e->seed = (unsigned)seed;
+    if (num(S, v, "seed", &seed)) seed_value(S, v, seed, &e->seed);
   } else {
     ERR(S, v, "an entity is an identifier string or an object, found %s", scn_json_type_name(v));
     return false;
@@ -299,11 +306,11 @@ static void read_lights(sl *S, const cJSON *v, scn_scene *s) {
 /* "N", "A-B", "A-BxSTEP" (the CLI's forms), a number, or [A, B]. */
 static void read_frames(sl *S, const cJSON *v, scn_render_settings *r) {
   if (cJSON_IsNumber(v)) {
-    r->frame_start = r->frame_end = (int)v->valuedouble;
+    r->frame_start = r->frame_end = scn_clamp_int(v->valuedouble);
     r->frame_step = 1;
   } else if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 2 && cJSON_IsNumber(v->child) && cJSON_IsNumber(v->child->next)) {
-    r->frame_start = (int)v->child->valuedouble;
-    r->frame_end = (int)v->child->next->valuedouble;
+    r->frame_start = scn_clamp_int(v->child->valuedouble);
+    r->frame_end = scn_clamp_int(v->child->next->valuedouble);
     r->frame_step = 1;
   } else if (cJSON_IsString(v)) {
     int a = 0, b = 0, st = 1;
@@ -349,7 +356,7 @@ static void read_render(sl *S, const cJSON *v, scn_render_settings *r) {
     else ERR(S, scn_json_get(v, "look"), "\"look\" must be \"path\" or \"game\", found \"%s\"", look);
   }
   float seed;
-  if (num(S, v, "seed", &seed)) r->seed = (unsigned)seed;
+  if (num(S, v, "seed", &seed)) seed_value(S, v, seed, &r->seed);
   if (num(S, v, "fps", &r->fps) && r->fps <= 0) ERR(S, scn_json_get(v, "fps"), "\"fps\" must be positive");
   const cJSON *fr = scn_json_get(v, "frames");
   if (fr) read_frames(S, fr, r);
