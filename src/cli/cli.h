@@ -24,7 +24,7 @@ typedef struct cli_ctx {
   bool strict;     /* --strict: warnings become errors */
   bool quiet;      /* --quiet: only errors */
   bool color;      /* colour codes on stderr (only when stderr is a terminal; NO_COLOR disables) */
-  int verbose;
+  int verbose;     /* --verbose: also print notes (info sets it) */
   mr_diags diags;  /* the run's sink; cli_report prints it */
 } cli_ctx;
 

@@ -32,7 +32,7 @@ static const cli_command commands[] = {
 
 static void print_help(FILE *f) {
   fprintf(f,
-          "usage: mobrender [--strict] [--quiet] [--no-color] <command> [options]\n"
+          "usage: mobrender [--strict] [--quiet] [--verbose] [--no-color] <command> [options]\n"
           "\n"
           "An offline, physically based renderer for Minecraft Bedrock Edition entities.\n"
           "\n"
@@ -43,6 +43,7 @@ static void print_help(FILE *f) {
           "global options (accepted anywhere before --):\n"
           "  --strict     treat warnings as errors\n"
           "  --quiet      print errors only, no progress\n"
+          "  --verbose    also print notes (how content was interpreted; `info` always does)\n"
           "  --no-color   never colour messages (default: colour only on a terminal)\n"
           "  --help       this text; `mobrender <command> --help` for a command\n"
           "  --version    print the version\n"
@@ -96,6 +97,9 @@ int cli_report(cli_ctx *ctx) {
     const mr_diag *g = &ctx->diags.items[i];
     if (g->level == MR_ERROR) errors++;
     if (ctx->quiet && g->level != MR_ERROR) continue;
+    /* notes (e.g. "cube rotation without pivot: the box centre is used") describe how content was
+     * read; they matter to pack authors (`info` shows them) but are noise in a render of one mob */
+    if (g->level == MR_NOTE && !ctx->verbose) continue;
     print_diag(ctx, g);
   }
   if (ctx->diags.dropped) fprintf(stderr, "mobrender: %d more diagnostics not shown\n", ctx->diags.dropped);
@@ -148,6 +152,7 @@ int main(int argc, char **argv) {
     else if (!dashdash && strcmp(a, "--quiet") == 0) ctx.quiet = true;
     else if (!dashdash && strcmp(a, "--no-color") == 0) ctx.color = false;
     else if (!dashdash && strcmp(a, "--color") == 0) ctx.color = true;
+    else if (!dashdash && strcmp(a, "--verbose") == 0) ctx.verbose++;
     else argv[n++] = argv[i];
   }
   argc = n;
@@ -178,6 +183,7 @@ int main(int argc, char **argv) {
   for (int i = 0; i < N_COMMANDS; i++) {
     if (strcmp(commands[i].name, cmd) == 0) {
       optind = 0; /* GNU getopt: re-initialise for the command's own parse */
+      if (strcmp(cmd, "info") == 0) ctx.verbose = 1; /* info is where pack authors read notes */
       int rc = commands[i].fn(&ctx, argc - 1, argv + 1);
       cli_report(&ctx);
       cli_summary(&ctx);
