@@ -56,8 +56,9 @@ static mol_token read_number(mol_lexer *x, size_t start) {
       frac = 0;
       continue;
     }
-    if (m == 0 && s[i] == '0') { /* leading zeros do not count */
+    if (m == 0 && s[i] == '0') { /* leading zeros do not count towards the mantissa... */
       if (frac >= 0) frac++;
+      fast = frac <= 10; /* ...but do towards the scale: "0.00000000000" indexed pow10[11] (fuzz_molang) */
       continue;
     }
     m = m * 10u + (uint32_t)(s[i] - '0');
