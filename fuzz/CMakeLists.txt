@@ -1,0 +1,40 @@
+# Fuzz targets (docs/fuzzing.md). Always: one replay executable per target (target source +
+# replay_main.c, normal compiler, linked only to the library it tests) and a ctest fuzz.<name>
+# replaying corpus/<name>/. With -DMR_FUZZ=ON and clang: libFuzzer binaries fuzz_<name>, with
+# the libraries under test instrumented (-fsanitize=fuzzer-no-link,address,undefined).
+option(MR_FUZZ "Also build libFuzzer binaries of the fuzz targets (clang only)" OFF)
+
+# name:library pairs
+set(MR_FUZZ_TARGETS json:mr_scene molang:mr_molang pack:mr_scene texture:mr_scene scene:mr_scene)
+
+if(MR_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MR_FUZZ=ON needs clang (-DCMAKE_C_COMPILER=clang); libFuzzer is part of clang")
+  endif()
+  set(MR_FUZZ_SAN -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Coverage instrumentation for the code under test; the sanitizer runtimes reach every
+  # executable linking these libraries (tests and the CLI included), so the whole build links.
+  foreach(lib mr_core mr_molang mr_scene)
+    target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${MR_FUZZ_SAN})
+    target_link_options(${lib} INTERFACE -fsanitize=address,undefined)
+  endforeach()
+endif()
+
+foreach(pair ${MR_FUZZ_TARGETS})
+  string(REPLACE ":" ";" pair ${pair})
+  list(GET pair 0 name)
+  list(GET pair 1 lib)
+  add_executable(fuzz_replay_${name} fuzz_${name}.c replay_main.c)
+  target_compile_options(fuzz_replay_${name} PRIVATE ${MR_WARN})
+  target_compile_definitions(fuzz_replay_${name} PRIVATE MR_FUZZ_NAME="${name}")
+  target_link_libraries(fuzz_replay_${name} PRIVATE ${lib})
+  add_test(NAME fuzz.${name} COMMAND fuzz_replay_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set_tests_properties(fuzz.${name} PROPERTIES TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "replay ${name}: [0-9]+ inputs, [0-9]+ passed, 0 failed")
+  if(MR_FUZZ)
+    add_executable(fuzz_${name} fuzz_${name}.c)
+    target_compile_options(fuzz_${name} PRIVATE ${MR_WARN} -fsanitize=fuzzer ${MR_FUZZ_SAN})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(fuzz_${name} PRIVATE ${lib})
+  endif()
+endforeach()
