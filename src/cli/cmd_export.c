@@ -2,9 +2,7 @@
  * frame as OBJ + MTL + one PNG per texture layer, in world blocks, for other renderers. */
 #include <stdio.h>
 
-#include "cli.h"
-
-int rjob_main(cli_ctx *ctx, int argc, char **argv, const char *cmd, void (*usage)(FILE *)); /* cmd_render.c */
+#include "render_job.h"
 
 static void usage(FILE *f) {
   fprintf(f,

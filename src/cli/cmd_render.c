@@ -18,6 +18,7 @@
 #include "molang.h"
 #include "pack.h"
 #include "raytrace.h"
+#include "render_job.h"
 
 #define RJ_MAX_SETS 128
 #define RJ_MAX_ANIMS 32
@@ -51,9 +52,6 @@ typedef struct rjob {
   int export_frame;
 } rjob;
 
-/* The entry shared by render, turntable and export (declared again in cmd_turntable.c and
- * cmd_export.c: src/cli has no header of mine to put it in). */
-int rjob_main(cli_ctx *ctx, int argc, char **argv, const char *cmd, void (*usage)(FILE *));
 
 static void rjob_defaults(rjob *j, const char *cmd) {
   memset(j, 0, sizeof *j);

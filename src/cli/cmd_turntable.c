@@ -3,9 +3,7 @@
  * default scene (scenes/default.json next to the binary's source tree, or $MOBRENDER_DATA). */
 #include <stdio.h>
 
-#include "cli.h"
-
-int rjob_main(cli_ctx *ctx, int argc, char **argv, const char *cmd, void (*usage)(FILE *)); /* cmd_render.c */
+#include "render_job.h"
 
 static void usage(FILE *f) {
   fprintf(f,

@@ -17,6 +17,12 @@
 #define RT_PI 3.14159265358979323846f
 #define RT_INV_PI 0.31830988618379067154f
 
+/* fmaxf/fminf with the same results, NaN and signed-zero cases included (glibc on x86-64:
+ * a NaN operand yields the other one; otherwise maxss/minss, which return b on ties), but
+ * inlined: without -ffast-math GCC calls libm for each, and these sit on hot paths. */
+static inline float rt_maxf(float a, float b) { return a != a ? b : b != b ? a : a > b ? a : b; }
+static inline float rt_minf(float a, float b) { return a != a ? b : b != b ? a : a < b ? a : b; }
+
 /* ---- vectors (tiny, inline; cglm is used for matrices) ---- */
 typedef struct v3 { float x, y, z; } v3;
 static inline v3 v3_make(float x, float y, float z) { v3 r = {x, y, z}; return r; }
@@ -33,7 +39,7 @@ static inline v3 v3_norm(v3 a) {
   float l = v3_len(a);
   return l > 0 ? v3_scale(a, 1.0f / l) : a;
 }
-static inline float v3_maxc(v3 a) { return fmaxf(a.x, fmaxf(a.y, a.z)); }
+static inline float v3_maxc(v3 a) { return rt_maxf(a.x, rt_maxf(a.y, a.z)); }
 static inline v3 v3_from(const float *f) { return v3_make(f[0], f[1], f[2]); }
 /* An orthonormal basis around n (Duff et al. 2017). */
 static inline void v3_basis(v3 n, v3 *t, v3 *b) {
@@ -45,12 +51,27 @@ static inline void v3_basis(v3 n, v3 *t, v3 *b) {
 /* ---- sampler: Owen-scrambled Sobol (0,2)-sequence per dimension pair (Burley 2020) ---- */
 uint32_t rt_hash(uint32_t x);
 uint32_t rt_hash_combine(uint32_t seed, uint32_t v);
+/* The scramble seeds of a dimension depend on (seed, frame, pixel, dimension) only, not on
+ * the sample index: a pixel computes them once for all its samples (filled lazily, in
+ * dimension order, the first time a sample reaches a dimension). Values are the same as
+ * without the cache. */
+#define RT_DIM_CACHE 40
+typedef struct rt_pixel_dims {
+  uint32_t pixel_seed;       /* hash of (seed, frame, pixel) */
+  uint32_t n;                /* dimensions [0, n) filled */
+  uint32_t seeds[RT_DIM_CACHE][3]; /* index shuffle, x and y scrambles of each dimension pair */
+} rt_pixel_dims;
 typedef struct rt_sampler {
   uint32_t pixel_seed;       /* hash of (seed, frame, pixel) */
   uint32_t index;            /* sample index */
+  uint32_t rev_index;        /* bit-reversed index */
   uint32_t dim;              /* next dimension pair */
+  rt_pixel_dims *cache;      /* per-pixel seed cache, or NULL */
 } rt_sampler;
 void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, uint32_t index);
+/* The same sequence as rt_sampler_start, through a pixel's cache (rt_sampler_pixel once per pixel). */
+void rt_sampler_pixel(rt_pixel_dims *p, uint32_t seed, int frame, int px, int py);
+void rt_sampler_begin(rt_sampler *s, rt_pixel_dims *p, uint32_t index);
 void rt_sampler_2d(rt_sampler *s, float out[2]);
 float rt_sampler_1d(rt_sampler *s);
 
@@ -150,6 +171,8 @@ bool rt_lights_create(rt_renderer *r, const scn_light *lights, int n, mr_diags *
 void rt_lights_destroy(rt_renderer *r);
 v3 rt_env_eval(const rt_env *e, v3 dir, float rot_deg);
 float rt_env_pdf(const rt_env *e, v3 dir, float rot_deg);
+/* rt_env_eval and (pdf != NULL) rt_env_pdf of the same direction, its lat-long position found once. */
+v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float rot_deg, float *pdf);
 v3 rt_env_sample(const rt_env *e, const float u[2], float rot_deg, v3 *dir, float *pdf);
 /* rt_shade.c: texel fetch of a layer's texture slot (nearest), RGBA linear straight. */
 void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,

@@ -24,7 +24,7 @@ static void studio_sky(v3 d, float out[3]) {
     float t = powf(y, 0.6f);
     for (int k = 0; k < 3; k++) out[k] = hor[k] + (zen[k] - hor[k]) * t;
   } else {
-    float t = fminf(-y / 0.3f, 1.0f);
+    float t = rt_minf(-y / 0.3f, 1.0f);
     t = t * t * (3 - 2 * t);
     for (int k = 0; k < 3; k++) out[k] = hor[k] + (flo[k] - hor[k]) * t;
   }
@@ -58,7 +58,7 @@ static bool env_build_cdf(rt_env *e) {
     c[0] = 0;
     for (int x = 0; x < w; x++) {
       float l = lum(&e->rgb[((size_t)y * w + x) * 3]);
-      row += (double)(fmaxf(l, 0) + 1e-6f) * st;
+      row += (double)(rt_maxf(l, 0) + 1e-6f) * st;
       c[x + 1] = (float)row;
     }
     for (int x = 1; x <= w; x++) c[x] = row > 0 ? (float)(c[x] / row) : (float)x / w;
@@ -86,7 +86,7 @@ static int cdf_find(const float *cdf, const int *guide, int n, float u) {
 
 static void env_dir_uv(v3 d, float rot, float *u, float *v) {
   d = rt_rot_y(d, -rot);
-  float th = acosf(fminf(fmaxf(d.y, -1.0f), 1.0f));
+  float th = acosf(rt_minf(rt_maxf(d.y, -1.0f), 1.0f));
   float phi = atan2f(d.x, -d.z);
   if (phi < 0) phi += 2.0f * RT_PI;
   *u = phi / (2.0f * RT_PI);
@@ -117,6 +117,23 @@ float rt_env_pdf(const rt_env *e, v3 dir, float rot) {
   return py * px * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st);
 }
 
+v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float rot, float *pdf) {
+  float u, v;
+  env_dir_uv(dir, rot + e->rot_deg, &u, &v);
+  int x = (int)(u * e->w), y = (int)(v * e->h);
+  x = x < 0 ? 0 : x >= e->w ? e->w - 1 : x;
+  y = y < 0 ? 0 : y >= e->h ? e->h - 1 : y;
+  if (pdf) {
+    float py = e->cdf_rows[y + 1] - e->cdf_rows[y];
+    const float *c = &e->cdf_cols[(size_t)y * (e->w + 1)];
+    float px = c[x + 1] - c[x];
+    float st = sinf(RT_PI * v);
+    *pdf = st <= 1e-7f ? 0 : py * px * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st);
+  }
+  const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
+  return v3_make(c[0], c[1], c[2]);
+}
+
 v3 rt_env_sample(const rt_env *e, const float u[2], float rot, v3 *dir, float *pdf) {
   int y = cdf_find(e->cdf_rows, e->guide_rows, e->h, u[1]);
   float r0 = e->cdf_rows[y], r1 = e->cdf_rows[y + 1];
@@ -124,7 +141,7 @@ v3 rt_env_sample(const rt_env *e, const float u[2], float rot, v3 *dir, float *p
   const float *c = &e->cdf_cols[(size_t)y * (e->w + 1)];
   int x = cdf_find(c, &e->guide_cols[(size_t)y * e->w], e->w, u[0]);
   float fx = c[x + 1] > c[x] ? (u[0] - c[x]) / (c[x + 1] - c[x]) : 0.5f;
-  fx = fminf(fmaxf(fx, 0), 0.999999f), fy = fminf(fmaxf(fy, 0), 0.999999f);
+  fx = rt_minf(rt_maxf(fx, 0), 0.999999f), fy = rt_minf(rt_maxf(fy, 0), 0.999999f);
   float uu = (x + fx) / e->w, vv = (y + fy) / e->h;
   float st, ct, sp, cp;
   sincosf(RT_PI * vv, &st, &ct);
@@ -198,7 +215,7 @@ static bool add_light(rt_renderer *r, const scn_light *l, mr_diags *diags) {
   } else if (l->kind == SCN_LIGHT_SUN) {
     L->dir = v3_norm(v3_from(l->direction));
     if (!(v3_len(L->dir) > 0)) L->dir = v3_make(0, 1, 0);
-    float half = fmaxf(l->angle_deg, 0.05f) * 0.5f * (RT_PI / 180.0f);
+    float half = rt_maxf(l->angle_deg, 0.05f) * 0.5f * (RT_PI / 180.0f);
     L->cos_max = cosf(half);
     float omega = 2.0f * RT_PI * (1.0f - L->cos_max);
     L->radiance = v3_scale(col, 1.0f / omega); /* intensity = irradiance at normal incidence */

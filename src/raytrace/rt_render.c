@@ -74,7 +74,7 @@ static float face_shade(v3 n) {
 }
 
 static v3 offset_origin(v3 p, v3 n, v3 d) {
-  float eps = 1e-4f * (1.0f + fmaxf(fabsf(p.x), fmaxf(fabsf(p.y), fabsf(p.z))));
+  float eps = 1e-4f * (1.0f + rt_maxf(fabsf(p.x), rt_maxf(fabsf(p.y), fabsf(p.z))));
   return v3_add(p, v3_scale(n, v3_dot(n, d) > 0 ? eps : -eps));
 }
 
@@ -92,7 +92,7 @@ static bool light_sample(const rt_renderer *r, const rt_camera *cam, int li, v3 
     return *pdf > 0;
   }
   if (L->kind == SCN_LIGHT_SUN) {
-    float ct = 1.0f - u[0] * (1.0f - L->cos_max), st = sqrtf(fmaxf(0, 1 - ct * ct)), ph = 2 * RT_PI * u[1];
+    float ct = 1.0f - u[0] * (1.0f - L->cos_max), st = sqrtf(rt_maxf(0, 1 - ct * ct)), ph = 2 * RT_PI * u[1];
     v3 axis = L->dir_frame, t, b;
     v3_basis(axis, &t, &b);
     *wi = v3_add(v3_add(v3_scale(t, st * cosf(ph)), v3_scale(b, st * sinf(ph))), v3_scale(axis, ct));
@@ -121,8 +121,9 @@ static v3 escaped(const rt_renderer *r, const rt_camera *cam, v3 d, float bsdf_p
   for (int i = 0; i < r->n_lights; i++) {
     const rt_light *l = &r->lights[i];
     if (l->kind == SCN_LIGHT_ENV) {
-      v3 e = rt_env_eval(&l->env, d, cam->light_rot_deg);
-      float w = bsdf_pdf > 0 ? mis(bsdf_pdf, sel * rt_env_pdf(&l->env, d, cam->light_rot_deg)) : 1.0f;
+      float pe;
+      v3 e = rt_env_eval_pdf(&l->env, d, cam->light_rot_deg, bsdf_pdf > 0 ? &pe : NULL);
+      float w = bsdf_pdf > 0 ? mis(bsdf_pdf, sel * pe) : 1.0f;
       L = v3_add(L, v3_scale(e, w));
     } else if (l->kind == SCN_LIGHT_SUN) {
       v3 axis = l->dir_frame;
@@ -163,6 +164,7 @@ typedef struct rt_job {
   bool bare;                 /* benchmark: trace the same ray mix without shading */
   bool cull;                 /* pixels outside [cx0,cx1]×[cy0,cy1] cannot see anything: skip them */
   float cx0, cx1, cy0, cy1;
+  uint8_t *mask;             /* with cull: 1 = the pixel's filter footprint may meet a quad (NULL: bounds only) */
 } rt_job;
 
 /* Empty-space skipping for camera rays: with no ground, no rect lights and an invisible
@@ -192,19 +194,57 @@ static void screen_bounds(rt_job *J) {
       x = v3_dot(rel, R) / (z * t * aspect), y = v3_dot(rel, U) / (z * t);
     }
     float sx = (x + 1.0f) * 0.5f * W, sy = (1.0f - y) * 0.5f * H;
-    x0 = fminf(x0, sx), x1 = fmaxf(x1, sx), y0 = fminf(y0, sy), y1 = fmaxf(y1, sy);
+    x0 = rt_minf(x0, sx), x1 = rt_maxf(x1, sx), y0 = rt_minf(y0, sy), y1 = rt_maxf(y1, sy);
   }
   float m = r->o.filter_radius + 2.0f; /* filter footprint + rounding slack, in pixels */
   J->cx0 = x0 - m, J->cx1 = x1 + m, J->cy0 = y0 - m, J->cy1 = y1 + m;
   J->cull = true;
+  /* finer: the union of each quad's projected rectangle (a quad is convex and, with every
+   * corner in front of the camera, projects inside the rectangle of its projected corners).
+   * A camera ray through an unmarked pixel's footprint meets no quad, so the pixel is 0 */
+  int w = r->o.width, h = r->o.height;
+  uint8_t *mask = calloc((size_t)w * h, 1);
+  if (!mask) return;
+  for (int si = 0; si < r->n_slots; si++) {
+    const rt_slot *sl = &r->slots[si];
+    if (si >= r->n_active) break;
+    for (int qi = 0; qi < sl->n_quads; qi++) {
+      float qx0 = 1e30f, qx1 = -1e30f, qy0 = 1e30f, qy1 = -1e30f;
+      for (int k = 0; k < 4; k++) {
+        const float *pv = sl->verts[qi * 4 + k];
+        v3 rel = v3_sub(v3_make(pv[0], pv[1], pv[2]), E);
+        float z = v3_dot(rel, F), x, y;
+        if (c->kind == SCN_CAM_ORTHOGRAPHIC) {
+          float hh = c->ortho_height * 0.5f;
+          x = v3_dot(rel, R) / (hh * aspect), y = v3_dot(rel, U) / hh;
+        } else {
+          if (z <= 1e-3f) { /* a corner behind the camera: keep the bounds test only */
+            free(mask);
+            return;
+          }
+          x = v3_dot(rel, R) / (z * t * aspect), y = v3_dot(rel, U) / (z * t);
+        }
+        float sx = (x + 1.0f) * 0.5f * W, sy = (1.0f - y) * 0.5f * H;
+        qx0 = rt_minf(qx0, sx), qx1 = rt_maxf(qx1, sx), qy0 = rt_minf(qy0, sy), qy1 = rt_maxf(qy1, sy);
+      }
+      /* pixel x is kept when [x, x+1] meets [qx0 - m, qx1 + m] */
+      float fx0 = floorf(qx0 - m) - 1.0f, fx1 = ceilf(qx1 + m), fy0 = floorf(qy0 - m) - 1.0f, fy1 = ceilf(qy1 + m);
+      if (!(fx1 >= 0 && fy1 >= 0 && fx0 < (float)w && fy0 < (float)h)) continue;
+      int ix0 = fx0 < 0 ? 0 : (int)fx0, iy0 = fy0 < 0 ? 0 : (int)fy0;
+      int ix1 = fx1 >= (float)(w - 1) ? w - 1 : (int)fx1, iy1 = fy1 >= (float)(h - 1) ? h - 1 : (int)fy1;
+      for (int y = iy0; y <= iy1; y++) memset(&mask[(size_t)y * w + ix0], 1, (size_t)(ix1 - ix0 + 1));
+    }
+  }
+  J->mask = mask;
 }
 
-static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t si, px_acc *acc) {
+static void path_sample(rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int px, int py, uint32_t si,
+                        px_acc *acc) {
   const rt_renderer *r = J->r;
   const rt_options *o = &r->o;
   const rt_camera *cam = J->cam;
   rt_sampler s;
-  rt_sampler_start(&s, o->seed, r->frame, px, py, si);
+  rt_sampler_begin(&s, pd, si);
   float u2[2];
   rt_sampler_2d(&s, u2);
   float sx = px + 0.5f + tent(u2[0], o->filter_radius), sy = py + 0.5f + tent(u2[1], o->filter_radius);
@@ -330,7 +370,7 @@ static void path_sample(rt_job *J, rt_thread_stats *st, int px, int py, uint32_t
     org = offset_origin(p, n, wi);
     dir = wi;
     if (depth + 1 >= o->rr_depth) {
-      float q = fmaxf(0.05f, 1.0f - v3_maxc(beta));
+      float q = rt_maxf(0.05f, 1.0f - v3_maxc(beta));
       uint32_t hr = rt_hash(rt_hash_combine(s.pixel_seed ^ si, 0x7a3d0000u + (uint32_t)depth));
       if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) break;
       beta = v3_scale(beta, 1.0f / (1.0f - q));
@@ -413,7 +453,7 @@ static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
   for (int y = y0; y < y1; y++)
     for (int x = x0; x < x1; x++) {
       size_t i = (size_t)y * f->width + x;
-      if (J->cull && (x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1)) {
+      if (J->cull && (x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1 || (J->mask && !J->mask[i]))) {
         memset(&f->rgba[i * 4], 0, sizeof(float) * 4);
         if (f->albedo) memset(&f->albedo[i * 3], 0, sizeof(float) * 3);
         if (f->normal) memset(&f->normal[i * 3], 0, sizeof(float) * 3);
@@ -433,7 +473,9 @@ static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
       } else {
         px_acc acc;
         memset(&acc, 0, sizeof acc);
-        for (int s = 0; s < r->o.spp; s++) path_sample(J, st, x, y, (uint32_t)s, &acc);
+        rt_pixel_dims pd;
+        rt_sampler_pixel(&pd, r->o.seed, r->frame, x, y);
+        for (int s = 0; s < r->o.spp; s++) path_sample(J, st, &pd, x, y, (uint32_t)s, &acc);
         double inv = 1.0 / r->o.spp;
         double a = acc.cov * inv;
         if (acc.catch_n > 0 && acc.catch_u > 0) {
@@ -460,10 +502,12 @@ static void bare_tile(rt_job *J, rt_thread_stats *st, int tile) {
   if (x1 > r->o.width) x1 = r->o.width;
   if (y1 > r->o.height) y1 = r->o.height;
   for (int y = y0; y < y1; y++)
-    for (int x = x0; x < x1; x++)
+    for (int x = x0; x < x1; x++) {
+      rt_pixel_dims pd;
+      rt_sampler_pixel(&pd, r->o.seed, r->frame, x, y);
       for (int si = 0; si < r->o.spp; si++) {
         rt_sampler s;
-        rt_sampler_start(&s, r->o.seed, r->frame, x, y, (uint32_t)si);
+        rt_sampler_begin(&s, &pd, (uint32_t)si);
         float u2[2];
         rt_sampler_2d(&s, u2);
         v3 org, dir;
@@ -496,6 +540,7 @@ static void bare_tile(rt_job *J, rt_thread_stats *st, int tile) {
           if (depth + 1 >= r->o.rr_depth && rt_sampler_1d(&s) < 0.5f) break;
         }
       }
+    }
 }
 
 static void *worker(void *arg) {
@@ -544,6 +589,7 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
   if (!J.ts || !th) {
     free(J.ts);
     free(th);
+    free(J.mask);
     pthread_mutex_destroy(&J.lock);
     return false;
   }
@@ -564,6 +610,7 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
   }
   free(J.ts);
   free(th);
+  free(J.mask);
   pthread_mutex_destroy(&J.lock);
   return true;
 }

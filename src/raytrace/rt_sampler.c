@@ -41,23 +41,59 @@ static uint32_t sobol_dim1_rev(uint32_t i) {
          rt_sobol1_rev_table[2][(i >> 16) & 255] ^ rt_sobol1_rev_table[3][i >> 24];
 }
 
-void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, uint32_t index) {
+static uint32_t pixel_seed(uint32_t seed, int frame, int px, int py) {
   uint32_t h = rt_hash(seed ^ 0xa511e9b3U);
   h = rt_hash_combine(h, (uint32_t)frame);
   h = rt_hash_combine(h, (uint32_t)px);
-  h = rt_hash_combine(h, (uint32_t)py);
-  s->pixel_seed = h;
+  return rt_hash_combine(h, (uint32_t)py);
+}
+
+void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, uint32_t index) {
+  s->pixel_seed = pixel_seed(seed, frame, px, py);
   s->index = index;
+  s->rev_index = reverse_bits(index);
   s->dim = 0;
+  s->cache = NULL;
+}
+
+void rt_sampler_pixel(rt_pixel_dims *p, uint32_t seed, int frame, int px, int py) {
+  p->pixel_seed = pixel_seed(seed, frame, px, py);
+  p->n = 0;
+}
+
+void rt_sampler_begin(rt_sampler *s, rt_pixel_dims *p, uint32_t index) {
+  s->pixel_seed = p->pixel_seed;
+  s->index = index;
+  s->rev_index = reverse_bits(index);
+  s->dim = 0;
+  s->cache = p;
+}
+
+static void dim_seeds(uint32_t pixel_seed, uint32_t dim, uint32_t out[3]) {
+  uint32_t seed = rt_hash_combine(pixel_seed, dim);
+  out[0] = rt_hash_combine(seed, 0x1u);
+  out[1] = rt_hash_combine(seed, 0x2u);
+  out[2] = rt_hash_combine(seed, 0x3u);
 }
 
 void rt_sampler_2d(rt_sampler *s, float out[2]) {
-  uint32_t seed = rt_hash_combine(s->pixel_seed, s->dim++);
+  uint32_t d = s->dim++, local[3];
+  const uint32_t *sd = local;
+  rt_pixel_dims *c = s->cache;
+  if (c && d < RT_DIM_CACHE) {
+    if (d >= c->n) { /* dimensions are reached in order: d == c->n here */
+      dim_seeds(s->pixel_seed, d, c->seeds[d]);
+      c->n = d + 1;
+    }
+    sd = c->seeds[d];
+  } else {
+    dim_seeds(s->pixel_seed, d, local);
+  }
   /* shuffled index i = NUS(index); x = NUS(rev(i)) = rev(LK(i)); y = NUS(sobol1(i)) =
    * rev(LK(rev(sobol1(i)))) — same values as the textbook form, fewer reversals */
-  uint32_t i = reverse_bits(laine_karras(reverse_bits(s->index), rt_hash_combine(seed, 0x1u)));
-  uint32_t x = reverse_bits(laine_karras(i, rt_hash_combine(seed, 0x2u)));
-  uint32_t y = reverse_bits(laine_karras(sobol_dim1_rev(i), rt_hash_combine(seed, 0x3u)));
+  uint32_t i = reverse_bits(laine_karras(s->rev_index, sd[0]));
+  uint32_t x = reverse_bits(laine_karras(i, sd[1]));
+  uint32_t y = reverse_bits(laine_karras(sobol_dim1_rev(i), sd[2]));
   /* 24 bits so the float is exactly representable and < 1 */
   out[0] = (float)(x >> 8) * (1.0f / 16777216.0f);
   out[1] = (float)(y >> 8) * (1.0f / 16777216.0f);

@@ -13,7 +13,7 @@ void rt_quad_uv(const rt_quad *q, int tri, float bu, float bv, float uv[2]) {
   uv[1] = w0 * q->uv[0][1] + bu * q->uv[i1][1] + bv * q->uv[i2][1];
 }
 
-static int wrap(int x, int n) { return ((x % n) + n) % n; }
+static int wrap(int x, int n) { return x >= 0 && x < n ? x : ((x % n) + n) % n; }
 
 void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
               float out[4]) {
@@ -27,8 +27,8 @@ void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const
   }
   int w = t->image.width, h = t->image.height;
   float fx = floorf(u * (float)w), fy = floorf(v * (float)h);
-  int x = isfinite(fx) ? (int)fmaxf(fminf(fx, 1e8f), -1e8f) : 0;
-  int y = isfinite(fy) ? (int)fmaxf(fminf(fy, 1e8f), -1e8f) : 0;
+  int x = isfinite(fx) ? (int)rt_maxf(rt_minf(fx, 1e8f), -1e8f) : 0;
+  int y = isfinite(fy) ? (int)rt_maxf(rt_minf(fy, 1e8f), -1e8f) : 0;
   if (clamp_rect) {
     /* stay inside the face's own rectangle: no bleeding at edges, u = 1 stays on the face */
     if (x < tmin[0]) x = tmin[0];
@@ -114,8 +114,8 @@ void rt_surface_eval(const rt_slot *s, const rt_quad *q, int tri, float bu, floa
       memcpy(mer, t0->pbr->mer_uniform, sizeof mer);
     }
     out->pbr = true;
-    out->metal = fminf(fmaxf(mer[0], 0), 1);
-    out->rough = fminf(fmaxf(mer[2], 0.02f), 1);
+    out->metal = rt_minf(rt_maxf(mer[0], 0), 1);
+    out->rough = rt_minf(rt_maxf(mer[2], 0.02f), 1);
     if (mer[1] > 0) out->emission = v3_add(out->emission, v3_scale(rgb, mer[1]));
   }
 }
@@ -140,8 +140,8 @@ v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf) {
   }
   float ps = spec_prob(s);
   v3 h = v3_norm(v3_add(wi, wo));
-  float nh = fmaxf(v3_dot(n, h), 0), oh = fmaxf(v3_dot(wo, h), 1e-6f);
-  float a = s->rough * s->rough, a2 = fmaxf(a * a, 1e-6f);
+  float nh = rt_maxf(v3_dot(n, h), 0), oh = rt_maxf(v3_dot(wo, h), 1e-6f);
+  float a = s->rough * s->rough, a2 = rt_maxf(a * a, 1e-6f);
   float D = ggx_d(nh, a2), G = smith_g1(ni, a2) * smith_g1(no, a2);
   v3 f0 = v3_add(v3_scale(v3_make(0.04f, 0.04f, 0.04f), 1.0f - s->metal), v3_scale(s->albedo, s->metal));
   float fw = powf(1.0f - oh, 5.0f);
@@ -157,14 +157,14 @@ bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u[2], float ul
   v3_basis(n, &t, &b);
   float ps = spec_prob(s);
   if (s->pbr && ul < ps) {
-    float a = s->rough * s->rough, a2 = fmaxf(a * a, 1e-6f);
-    float cos_t = sqrtf((1.0f - u[0]) / (1.0f + (a2 - 1.0f) * u[0])), sin_t = sqrtf(fmaxf(0, 1.0f - cos_t * cos_t));
+    float a = s->rough * s->rough, a2 = rt_maxf(a * a, 1e-6f);
+    float cos_t = sqrtf((1.0f - u[0]) / (1.0f + (a2 - 1.0f) * u[0])), sin_t = sqrtf(rt_maxf(0, 1.0f - cos_t * cos_t));
     float phi = 2.0f * RT_PI * u[1];
     v3 h = v3_add(v3_add(v3_scale(t, sin_t * cosf(phi)), v3_scale(b, sin_t * sinf(phi))), v3_scale(n, cos_t));
     *wi = v3_sub(v3_scale(h, 2.0f * v3_dot(wo, h)), wo);
   } else {
     float r = sqrtf(u[0]), phi = 2.0f * RT_PI * u[1];
-    float z = sqrtf(fmaxf(0, 1.0f - u[0]));
+    float z = sqrtf(rt_maxf(0, 1.0f - u[0]));
     *wi = v3_add(v3_add(v3_scale(t, r * cosf(phi)), v3_scale(b, r * sinf(phi))), v3_scale(n, z));
   }
   v3 f = rt_bsdf_eval(s, n, wo, *wi, pdf);

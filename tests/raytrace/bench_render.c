@@ -2,7 +2,11 @@
  * benchmarks): (a) bare Embree rays/s through the renderer's own BVH with the same ray mix,
  * (b) the path tracer's rays/s and b/a, (c) per-frame rebuild share for one mob at 1920×1080
  * 16 spp and for a 1000-mob crowd. Mobs are built by hand (rt_fixture.h): 40 boxes each.
- * usage: bench_render THREADS [out.obj]  (out.obj: also export the single-mob frame) */
+ * usage: bench_render THREADS [out.obj] [MODE [noground [SPP]]]
+ *   no MODE: (a)–(c); out.obj: also export the last single-mob frame
+ *   MODE single: one 1080p frame (frame 0) of the single mob, SPP samples (default 16) — (d)
+ *   MODE export: pose and frame exactly what `single` renders, print its camera, write out.obj
+ *   MODE quick / quicksingle: 480×270 versions for profiling */
 #include <stdio.h>
 #include <time.h>
 
@@ -48,6 +52,9 @@ int main(int argc, char **argv) {
   int threads = argc > 1 ? atoi(argv[1]) : 2;
   bool quick = argc > 3 && strcmp(argv[3], "quick") == 0;   /* for profiling: 480×270, no crowd */
   bool single = argc > 3 && strcmp(argv[3], "single") == 0; /* (d): one 1080p frame, nothing else */
+  if (argc > 3 && strcmp(argv[3], "quicksingle") == 0) quick = single = true; /* profiling: one 480×270 frame */
+  bool export_only = argc > 3 && strcmp(argv[3], "export") == 0;
+  if (export_only) single = true;
   mr_diags d;
   mr_diags_init(&d);
   fx_mob *m = calloc(1, sizeof *m);
@@ -57,6 +64,7 @@ int main(int argc, char **argv) {
   rt_options_defaults(&o);
   o.width = quick ? 480 : 1920, o.height = quick ? 270 : 1080, o.spp = 16, o.threads = threads;
   if (argc > 4 && strcmp(argv[4], "noground") == 0) o.ground = false; /* (d): the tutorial has no ground */
+  if (single && argc > 5) o.spp = atoi(argv[5]);
   rt_renderer *r = rt_renderer_create(&o, NULL, 0, &d);
   if (!r) return 1;
   rt_film film;
@@ -76,6 +84,13 @@ int main(int argc, char **argv) {
     float lo[3], hi[3];
     rt_renderer_bounds(r, lo, hi);
     rt_camera_setup(&cd, f, lo, hi, 16.0f / 9.0f, &cam);
+    if (export_only) {
+      printf("camera: --vp %.4f %.4f %.4f --vi %.4f %.4f %.4f --fov %.1f\n", cam.eye[0], cam.eye[1], cam.eye[2],
+             (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2, cam.fov_deg);
+      bool ok = argc > 2 && argv[2][0] && rt_renderer_export_obj(r, argv[2], &d);
+      rt_renderer_destroy(r);
+      return ok ? 0 : 1;
+    }
     rt_renderer_render(r, &cam, &film, &d);
     const rt_stats *s = rt_renderer_stats(r);
     build += s->build_seconds, render += s->render_seconds;
@@ -83,7 +98,7 @@ int main(int argc, char **argv) {
   }
   double pt_rate = rays / render;
   if (single) {
-    printf("single frame: build %.3f ms, render %.3f s\n", build * 1e3, render);
+    printf("single frame: build %.3f ms, render %.3f s, %.1f M rays\n", build * 1e3, render, rays * 1e-6);
     return 0;
   }
   if (argc > 2 && argv[2][0]) rt_renderer_export_obj(r, argv[2], &d);
