@@ -19,6 +19,12 @@ endif()
 
 option(MR_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(MR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(MR_SANITIZE)
+  set(MR_IMG_LAZY_DEFAULT OFF)
+else()
+  set(MR_IMG_LAZY_DEFAULT ON)
+endif()
+option(MR_IMG_LAZY "Load OpenImageIO on first use (dlopen) instead of at start-up" ${MR_IMG_LAZY_DEFAULT})
 
 set(MR_WARN -Wall -Wextra -Wshadow)
 if(MR_WERROR)
@@ -44,7 +50,9 @@ find_package(Threads REQUIRED)
 # mr_add_module(NAME DIR DEPS...) — a static library of every source in DIR.
 function(mr_add_module name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.c ${dir}/*.cpp)
-  list(FILTER srcs EXCLUDE REGEX "/img_oiio\\.cpp$")   # the OIIO module, built below
+  if(MR_IMG_LAZY)
+    list(FILTER srcs EXCLUDE REGEX "/img_oiio\\.cpp$")   # the OIIO module, built below
+  endif()
   if(NOT srcs) # a module still being written: headers only
     add_library(${name} INTERFACE)
     target_include_directories(${name} INTERFACE ${dir})
@@ -61,21 +69,26 @@ mr_add_module(mr_core     ${CMAKE_SOURCE_DIR}/src/core)
 mr_add_module(mr_molang   ${CMAKE_SOURCE_DIR}/src/molang   mr_core m)
 mr_add_module(mr_scene    ${CMAKE_SOURCE_DIR}/src/scene    mr_molang PkgConfig::CJSON PkgConfig::STB PkgConfig::CGLM)
 mr_add_module(mr_anim     ${CMAKE_SOURCE_DIR}/src/anim     mr_scene PkgConfig::CGLM)
-mr_add_module(mr_raytrace ${CMAKE_SOURCE_DIR}/src/raytrace mr_anim embree Threads::Threads ${CMAKE_DL_LIBS})
-
 # OpenImageIO (~260 shared libraries) sits behind dlopen (src/raytrace/img_load.c) and is loaded on
 # the first img_* call, so commands that never touch an image start instantly. The module is
 # written next to the mobrender binary, where img_load.c looks first; tests use the baked-in path.
-add_library(mobrender_oiio MODULE ${CMAKE_SOURCE_DIR}/src/raytrace/img_oiio.cpp)
-set_target_properties(mobrender_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
-                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_include_directories(mobrender_oiio PRIVATE ${CMAKE_SOURCE_DIR}/src/raytrace)
-target_compile_definitions(mobrender_oiio PRIVATE MR_IMG_MODULE)
-target_compile_options(mobrender_oiio PRIVATE ${MR_WARN})
-target_link_libraries(mobrender_oiio PRIVATE PkgConfig::OIIO)
-target_compile_definitions(mr_raytrace PRIVATE MR_IMG_LAZY
-                           MR_IMG_MODULE_PATH="$<TARGET_FILE:mobrender_oiio>")
-add_dependencies(mr_raytrace mobrender_oiio)
+# Sanitizer builds link it directly instead: LeakSanitizer's exit-time scan crashes walking the
+# dynamic TLS of a dlopen'ed C++ module ("DTLS … LeakSanitizer has encountered a fatal error").
+if(MR_IMG_LAZY)
+  mr_add_module(mr_raytrace ${CMAKE_SOURCE_DIR}/src/raytrace mr_anim embree Threads::Threads ${CMAKE_DL_LIBS})
+  add_library(mobrender_oiio MODULE ${CMAKE_SOURCE_DIR}/src/raytrace/img_oiio.cpp)
+  set_target_properties(mobrender_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  target_include_directories(mobrender_oiio PRIVATE ${CMAKE_SOURCE_DIR}/src/raytrace)
+  target_compile_definitions(mobrender_oiio PRIVATE MR_IMG_MODULE)
+  target_compile_options(mobrender_oiio PRIVATE ${MR_WARN})
+  target_link_libraries(mobrender_oiio PRIVATE PkgConfig::OIIO)
+  target_compile_definitions(mr_raytrace PRIVATE MR_IMG_LAZY
+                             MR_IMG_MODULE_PATH="$<TARGET_FILE:mobrender_oiio>")
+  add_dependencies(mr_raytrace mobrender_oiio)
+else()
+  mr_add_module(mr_raytrace ${CMAKE_SOURCE_DIR}/src/raytrace mr_anim embree PkgConfig::OIIO Threads::Threads)
+endif()
 
 file(GLOB MR_CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.c)
 add_executable(mobrender ${MR_CLI_SRCS})
