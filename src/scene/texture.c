@@ -55,6 +55,20 @@ unsigned char *scn_read_file(const char *path, size_t limit, size_t *len) {
 
 static float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : powf((c + 0.055f) / 1.055f, 2.4f); }
 
+/* True when every chunk of a PNG up to IEND fits in the file (len bytes). stb_image grows its
+ * IDAT buffer to the length a chunk announces before reading it, so a 200-byte file announcing
+ * a 1 GB IDAT costs a gigabyte (found by fuzz_texture); such a file is truncated: refuse it. */
+static bool png_chunks_fit(const unsigned char *data, size_t len) {
+  size_t off = 8;
+  while (off + 12 <= len) {
+    uint32_t n = (uint32_t)data[off] << 24 | (uint32_t)data[off + 1] << 16 | (uint32_t)data[off + 2] << 8 | data[off + 3];
+    if (n > len - off - 12) return false; /* length, type and CRC take 12 bytes */
+    if (memcmp(data + off + 4, "IEND", 4) == 0) return true;
+    off += 12 + (size_t)n;
+  }
+  return false; /* no IEND: truncated */
+}
+
 scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool srgb, mr_arena *arena, scn_image *out,
                                    int *w_out, int *h_out) {
   int w = 0, h = 0, comp = 0;
@@ -77,6 +91,7 @@ scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool s
   if (w <= 0 || h <= 0 || w > SCN_MAX_TEXTURE_DIM || h > SCN_MAX_TEXTURE_DIM ||
       (uint64_t)w * (uint64_t)h > SCN_MAX_TEXTURE_PIXELS)
     return SCN_DECODE_TOO_BIG; /* refused before a pixel is allocated */
+  if (len >= 8 && memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0 && !png_chunks_fit(data, len)) return SCN_DECODE_BAD;
   int dw, dh, dc;
   unsigned char *px = stbi_load_from_memory(data, (int)len, &dw, &dh, &dc, 4);
   if (!px) return SCN_DECODE_BAD;
