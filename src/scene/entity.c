@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "scene_internal.h"
 
@@ -291,8 +292,15 @@ scn_entity *scn_entity_resolve(scn_entity_draft *d, const scn_resolver *r) {
   }
   int *legacy_idx = calloc((size_t)d->n_legacy + 1, sizeof *legacy_idx);
   for (int i = 0; i < d->n_legacy && legacy_idx; i++) {
+    /* A legacy entry {"key": "controller.animation.x"} plays its own value. Its key often names
+     * something else in the animations map (vanilla wolf: "wolf_sitting" is animation.wolf.sitting
+     * there and controller.animation.wolf.sitting here, whose states play that animation), so the
+     * map is used only when the value is not an identifier. */
+    const char *tv = d->legacy[i].target;
+    bool identifier = tv && (strncasecmp(tv, "controller.", 11) == 0 || strncasecmp(tv, "animation.", 10) == 0);
     int k = find_anim_ref(e, d->legacy[i].short_name);
-    if (k < 0) { /* legacy list keys are short names; resolve the value directly */
+    if (k >= 0 && identifier && strcasecmp(e->anims[k].target, tv) != 0) k = -1;
+    if (k < 0) {
       k = e->n_anims++;
       e->anims[k] = (scn_anim_ref){d->legacy[i].short_name, d->legacy[i].target, NULL, NULL};
       resolve_target(r, &e->anims[k], &d->legacy[i].where, e->identifier);

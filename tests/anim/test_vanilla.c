@@ -94,6 +94,23 @@ int main(void) {
   printf("%d entities, %d without a layer at frame 0, %ld warnings in all\n", n, empty, total_warnings);
   CHECK(n > 100);
   CHECK_INT(errors, 0);
+  /* Legacy 1.8 root list: {"wolf_sitting": "controller.animation.wolf.sitting"} plays the controller,
+   * although the animations map names animation.wolf.sitting under the same key (§2). */
+  {
+    const scn_entity *wolf = scn_pack_entity(P, "minecraft:wolf");
+    CHECK(wolf != NULL);
+    if (wolf) {
+      int n_ctrl = 0, n_anim = 0;
+      for (int i = 0; i < wolf->n_animate; i++) {
+        const scn_anim_ref *r = &wolf->anims[wolf->animate[i].ref];
+        n_ctrl += r->controller != NULL;
+        n_anim += r->anim != NULL;
+      }
+      CHECK_INT(wolf->n_animate, 7);
+      CHECK_INT(n_ctrl, 7);
+      CHECK_INT(n_anim, 0);
+    }
+  }
   /* The default climate variant is 'temperate': the pig's pre_animation maps it to index 0 of its
    * texture array (pig_v3); 'warm' set per argument picks pig_warm. */
   const char *want[2] = {"textures/entity/pig/pig_v3", "textures/entity/pig/pig_warm"};
