@@ -19,7 +19,7 @@ endif()
 
 option(MR_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(MR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-if(MR_SANITIZE)
+if(MR_SANITIZE OR MR_FUZZ) # LeakSanitizer and a dlopen'ed C++ module do not mix (see below)
   set(MR_IMG_LAZY_DEFAULT OFF)
 else()
   set(MR_IMG_LAZY_DEFAULT ON)
