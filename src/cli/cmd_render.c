@@ -100,27 +100,6 @@ static const char rjob_options_help[] =
     "  --no-ground         same as --ground off\n"
     "  --max-depth N       path length limit\n";
 
-/* "query.x=1.5" / "v.x='text'" → override (canonical name). */
-static bool parse_set(const char *arg, scn_override *o) {
-  const char *eq = strchr(arg, '=');
-  if (!eq || eq == arg) return false;
-  char canon[256];
-  if (mol_canonical_name(arg, (size_t)(eq - arg), canon, sizeof canon) < 0) return false;
-  if (strncmp(canon, "query.", 6) != 0 && strncmp(canon, "variable.", 9) != 0) return false;
-  o->name = strdup(canon);
-  const char *v = eq + 1;
-  size_t n = strlen(v);
-  if (n >= 2 && v[0] == '\'' && v[n - 1] == '\'') {
-    o->str = strndup(v + 1, n - 2);
-    o->value = 0.0f;
-    return o->name && o->str;
-  }
-  char *end;
-  o->value = strtof(v, &end);
-  o->str = NULL;
-  return o->name && end != v && *end == '\0';
-}
-
 static bool parse_int_arg(const char *s, long lo, long hi, int *out) {
   char *end;
   errno = 0;
@@ -145,7 +124,7 @@ static int rjob_parse_common(rjob *j, cli_ctx *ctx, int c, const char *arg) {
     return 0;
   case O_SET:
     if (j->n_sets >= RJ_MAX_SETS) return 100 + cli_usage_error(ctx, cmd, "too many --set (limit is %d)", RJ_MAX_SETS);
-    if (!parse_set(arg, &j->sets[j->n_sets])) return 100 + cli_usage_error(ctx, cmd, "--set expects query.NAME=NUMBER, got '%s'", arg);
+    if (!cli_parse_set(arg, &j->sets[j->n_sets])) return 100 + cli_usage_error(ctx, cmd, "--set expects query.NAME=NUMBER, got '%s'", arg);
     j->n_sets++;
     return 0;
   case O_FRAMES: j->frames = arg; return 0;
