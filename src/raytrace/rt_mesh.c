@@ -32,6 +32,14 @@ static bool kind_needs_alpha(int kind) {
          kind == ANIM_MAT_EMISSIVE_ALPHA || kind == ANIM_MAT_ALPHABLEND || kind == ANIM_MAT_ADDITIVE;
 }
 
+/* A texel coordinate as int without undefined behaviour: huge, infinite or NaN UVs (from a
+ * file or from uv_anim Molang) saturate at ±2^30 instead of overflowing the cast. */
+static int32_t texel_index(float x) {
+  if (!(x > -1073741824.0f)) return -1073741824;
+  if (x > 1073741824.0f) return 1073741824;
+  return (int32_t)x;
+}
+
 /* True when every texel of the rectangle passes the kind's alpha rule, so the face can go
  * into the unfiltered geometry (most vanilla faces: their texels are all opaque). */
 static bool rect_all_pass(const scn_texture *t, const rt_quad *q) {
@@ -40,10 +48,14 @@ static bool rect_all_pass(const scn_texture *t, const rt_quad *q) {
   if (k == ANIM_MAT_ADDITIVE) return false;
   float thr = k == ANIM_MAT_EMISSIVE_ALPHA ? 0.5f / 255.0f : k == ANIM_MAT_ALPHABLEND ? 0.999f : 0.5f;
   int w = t->image.width, h = t->image.height;
-  for (int y = q->tex_min[1]; y <= q->tex_max[1]; y++) {
-    int yy = ((y % h) + h) % h;
-    for (int x = q->tex_min[0]; x <= q->tex_max[0]; x++) {
-      int xx = ((x % w) + w) % w;
+  /* texels wrap: a rectangle wider or taller than the image covers every column / row once */
+  int64_t x0 = q->tex_min[0], x1 = q->tex_max[0], y0 = q->tex_min[1], y1 = q->tex_max[1];
+  if (x1 - x0 + 1 >= w) x0 = 0, x1 = w - 1;
+  if (y1 - y0 + 1 >= h) y0 = 0, y1 = h - 1;
+  for (int64_t y = y0; y <= y1; y++) {
+    int yy = (int)(((y % h) + h) % h);
+    for (int64_t x = x0; x <= x1; x++) {
+      int xx = (int)(((x % w) + w) % w);
       if (t->image.rgba[((size_t)yy * w + xx) * 4 + 3] < thr) return false;
     }
   }
@@ -133,10 +145,10 @@ bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
             umin = fminf(umin, q.uv[k][0]), umax = fmaxf(umax, q.uv[k][0]);
             vmin = fminf(vmin, q.uv[k][1]), vmax = fmaxf(vmax, q.uv[k][1]);
           }
-          q.tex_min[0] = (int32_t)floorf(umin * tw + 1e-3f);
-          q.tex_max[0] = (int32_t)ceilf(umax * tw - 1e-3f) - 1;
-          q.tex_min[1] = (int32_t)floorf(vmin * th + 1e-3f);
-          q.tex_max[1] = (int32_t)ceilf(vmax * th - 1e-3f) - 1;
+          q.tex_min[0] = texel_index(floorf(umin * tw + 1e-3f));
+          q.tex_max[0] = texel_index(ceilf(umax * tw - 1e-3f)) - 1;
+          q.tex_min[1] = texel_index(floorf(vmin * th + 1e-3f));
+          q.tex_max[1] = texel_index(ceilf(vmax * th - 1e-3f)) - 1;
           if (q.tex_max[0] < q.tex_min[0]) q.tex_max[0] = q.tex_min[0];
           if (q.tex_max[1] < q.tex_min[1]) q.tex_max[1] = q.tex_min[1];
           q.n[0] = gn.x, q.n[1] = gn.y, q.n[2] = gn.z;

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Hostile content never hangs or crashes a render: a face whose UV rectangle is 1e30 texels wide
+# (out-of-range float→int casts and a texel scan over 2^32 columns used to loop forever).
+#   usage: hostile.sh MOBRENDER SOURCE_DIR SHARED_DIR
+set -u
+bin="$1"; src="$2"
+pass=0; fail=0
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/p/models" "$work/p/entity" "$work/p/render_controllers" "$work/p/textures/entity"
+cp "$src/scenes/packs/zoo/textures/entity/uvgrid.png" "$work/p/textures/entity/"
+cat > "$work/p/models/h.json" <<'JSON'
+{ "format_version": "1.21.0", "minecraft:geometry": [ { "description": { "identifier": "geometry.h", "texture_width": 64, "texture_height": 64 },
+  "bones": [ { "name": "b", "pivot": [0,0,0], "cubes": [ { "origin": [-2,0,-2], "size": [4,4,4], "uv": {
+    "north": { "uv": [1e30, -1e30], "uv_size": [1e30, 1e30] }, "east": { "uv": [-3e9, 5e9], "uv_size": [-1e38, 1e38] },
+    "up": { "uv": [0, 0], "uv_size": [4, 4] } } } ] } ] } ] }
+JSON
+cat > "$work/p/entity/h.json" <<'JSON'
+{ "format_version": "1.10.0", "minecraft:client_entity": { "description": { "identifier": "t:h", "materials": { "default": "entity_alphatest" },
+  "textures": { "default": "textures/entity/uvgrid" }, "geometry": { "default": "geometry.h" }, "render_controllers": [ "controller.render.h" ] } } }
+JSON
+cat > "$work/p/render_controllers/h.json" <<'JSON'
+{ "format_version": "1.8.0", "render_controllers": { "controller.render.h": { "geometry": "Geometry.default",
+  "materials": [ { "*": "Material.default" } ], "textures": [ "Texture.default" ] } } }
+JSON
+for look in game path; do
+  timeout 60 "$bin" --quiet turntable --pack "$work/p" --entity t:h --frames 1 --size 32x32 --spp 2 --look "$look" \
+    -o "$work/out-$look.#.png"; rc=$?
+  if [ "$rc" -eq 0 ] && [ -s "$work/out-$look.0.png" ]; then pass=$((pass+1)); else echo "FAIL huge UVs ($look): exit $rc"; fail=$((fail+1)); fi
+done
+echo "hostile: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
