@@ -79,12 +79,17 @@ void rt_surface_eval(const rt_slot *s, const rt_quad *q, int tri, float bu, floa
   case ANIM_MAT_ALPHABLEND: out->alpha = a; break;
   default: break;
   }
-  /* overlay (USE_OVERLAY) before lighting */
-  float oa = L->overlay[3];
+  /* overlay (USE_OVERLAY) before lighting; the additive overlay materials (charged creeper,
+   * wither armour, beams) have no overlay: the creeper armour layer sets overlay (1,1,1,1) */
+  float oa = q->kind == ANIM_MAT_ADDITIVE ? 0.0f : L->overlay[3];
   if (oa > 0) rgb = v3_add(v3_scale(rgb, 1.0f - oa), v3_scale(v3_make(L->overlay[0], L->overlay[1], L->overlay[2]), oa));
   float lm = L->light_multiplier > 0 ? L->light_multiplier : 1.0f;
   out->base = rgb;
-  if (L->ignore_lighting) {
+  if (q->kind == ANIM_MAT_ADDITIVE) { /* unlit by nature, with or without ignore_lighting */
+    out->additive = true;
+    out->emission = v3_scale(rgb, a);
+    out->albedo = v3_make(0, 0, 0);
+  } else if (L->ignore_lighting) {
     out->unlit = true;
     out->emission = rgb;
     out->albedo = v3_make(0, 0, 0);
@@ -93,10 +98,6 @@ void rt_surface_eval(const rt_slot *s, const rt_quad *q, int tri, float bu, floa
     out->emission = v3_scale(rgb, 1.0f - a);
     out->albedo = v3_scale(rgb, a * lm);
     out->emissive_mix = a;
-  } else if (q->kind == ANIM_MAT_ADDITIVE) {
-    out->additive = true;
-    out->emission = v3_scale(rgb, a);
-    out->albedo = v3_make(0, 0, 0);
   } else {
     out->albedo = v3_scale(rgb, lm);
   }
