@@ -724,6 +724,19 @@ static void html_pic(FILE *f, const char *rel, const char *caption) {
   fputs("</figcaption></figure>", f);
 }
 
+/* Closes a text file written under the temporary name `tmp` and renames it to `path` (so a
+ * killed run never leaves a truncated report); on any failure removes `tmp` and reports. */
+static bool finish_text_file(diff_run *r, FILE *f, const char *tmp, const char *path) {
+  bool ok = !ferror(f);
+  if (fclose(f) != 0) ok = false;
+  if (ok && rename(tmp, path) != 0) ok = false;
+  if (!ok) {
+    unlink(tmp);
+    write_error(r, path, strerror(errno));
+  }
+  return ok;
+}
+
 static bool write_report(diff_run *r, int counts[6], const char *overall) {
   const char *path = fmt_str(&r->arena, "%s/report.html", r->o.report_dir);
   const char *tmp = fmt_str(&r->arena, "%s/.report.html.tmp", r->o.report_dir);
@@ -813,14 +826,7 @@ static bool write_report(diff_run *r, int counts[6], const char *overall) {
   }
   free(order);
   fputs("<p><small>written by mobrender diff</small></p>\n</body>\n</html>\n", f);
-  bool ok = !ferror(f);
-  if (fclose(f) != 0) ok = false;
-  if (ok && rename(tmp, path) != 0) ok = false;
-  if (!ok) {
-    unlink(tmp);
-    write_error(r, path, strerror(errno));
-  }
-  return ok;
+  return finish_text_file(r, f, tmp, path);
 }
 
 /* ---- JUnit XML ----------------------------------------------------------------------- */
@@ -904,14 +910,7 @@ static bool write_junit(diff_run *r, int counts[6], double total_seconds) {
     fputs("</system-out>\n    </testcase>\n", f);
   }
   fputs("  </testsuite>\n</testsuites>\n", f);
-  bool ok = !ferror(f);
-  if (fclose(f) != 0) ok = false;
-  if (ok && rename(tmp, path) != 0) ok = false;
-  if (!ok) {
-    unlink(tmp);
-    write_error(r, path, strerror(errno));
-  }
-  return ok;
+  return finish_text_file(r, f, tmp, path);
 }
 
 /* ---- building the case list ---------------------------------------------------------- */

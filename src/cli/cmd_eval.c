@@ -513,13 +513,19 @@ static const char *jcase_parse(jcase *c, const char *line, mol_symtab *syms) {
   return NULL;
 }
 
-static int run_jsonl(cli_ctx *ctx, const char *cases_path, env *e) {
-  FILE *f = strcmp(cases_path, "-") == 0 ? stdin : fopen(cases_path, "r");
+/* Opens a cases file ("-" = standard input when allowed); NULL after pushing error 7303. */
+static FILE *open_cases(cli_ctx *ctx, const char *cases_path, bool allow_stdin) {
+  FILE *f = allow_stdin && strcmp(cases_path, "-") == 0 ? stdin : fopen(cases_path, "r");
   if (!f) {
     mr_loc loc = {cases_path, 0, 0, NULL, NULL};
     mr_error(&ctx->diags, 7303, &loc, "cannot open the cases file: %s", strerror(errno));
-    return MR_EXIT_INPUT;
   }
+  return f;
+}
+
+static int run_jsonl(cli_ctx *ctx, const char *cases_path, env *e) {
+  FILE *f = open_cases(ctx, cases_path, true);
+  if (!f) return MR_EXIT_INPUT;
   evaluator ev = {0};
   ev.syms = mol_symtab_create();
   ev.env = e;
@@ -635,12 +641,8 @@ static int cmp_double(const void *a, const void *b) {
 }
 
 static int run_bench(cli_ctx *ctx, const char *cases_path, env *e, int runs) {
-  FILE *f = fopen(cases_path, "r");
-  if (!f) {
-    mr_loc loc = {cases_path, 0, 0, NULL, NULL};
-    mr_error(&ctx->diags, 7303, &loc, "cannot open the cases file: %s", strerror(errno));
-    return MR_EXIT_INPUT;
-  }
+  FILE *f = open_cases(ctx, cases_path, false);
+  if (!f) return MR_EXIT_INPUT;
   evaluator ev = {0};
   ev.syms = mol_symtab_create();
   ev.env = e;
