@@ -142,11 +142,29 @@ static bool read_keyframe(scn_load *L, const cJSON *v, scn_keyframe *k) {
   return true;
 }
 
-static int key_cmp(const void *a, const void *b) {
-  float x = ((const scn_keyframe *)a)->time, y = ((const scn_keyframe *)b)->time;
-  return x < y ? -1 : x > y;
+/* A key read from the file, before sorting: its time, its position in the file and its node. */
+typedef struct key_slot {
+  float time;
+  int order;
+} key_slot;
+
+/* By time, then file order: the last of a run of equal times is the one that is kept. */
+static int slot_cmp(const void *a, const void *b) {
+  const key_slot *x = a, *y = b;
+  if (x->time != y->time) return x->time < y->time ? -1 : 1;
+  return (x->order > y->order) - (x->order < y->order);
 }
 
+static int int_cmp(const void *a, const void *b) {
+  int x = *(const int *)a, y = *(const int *)b;
+  return (x > y) - (x < y);
+}
+
+/* A keyframe object {time: value}: keys sorted by time, one per time. Equal times (after
+ * parsing: "1.5" and "1.50") keep the later key in file order, as a later duplicate JSON key
+ * would (§1.2), with SCN_W_DUPLICATE_KEY at each replacing key. O(n log n): a sort by
+ * (time, file order), then one pass keeping the last of each run. More than
+ * SCN_MAX_KEYFRAMES keys is an error and leaves the channel empty. */
 static void read_channel(scn_load *L, const cJSON *v, scn_channel *ch) {
   if (!v) return;
   if (!cJSON_IsObject(v) || is_prepost(v)) { /* one key at t = 0 */
@@ -155,32 +173,53 @@ static void read_channel(scn_load *L, const cJSON *v, scn_channel *ch) {
     return;
   }
   int n = cJSON_GetArraySize(v);
-  ch->keys = MR_ARENA_NEW(L->arena, scn_keyframe, n > 0 ? n : 1);
-  if (!ch->keys) return;
-  int *order = malloc(sizeof(int) * (size_t)(n > 0 ? n : 1)); /* file order, for last-wins on equal times */
+  if (n > SCN_MAX_KEYFRAMES) {
+    SCN_DIAG(L, MR_ERROR, SCN_E_LIMIT, v, "too many keyframes in one channel (%d; limit is %d): the channel is ignored",
+             n, SCN_MAX_KEYFRAMES);
+    return;
+  }
+  if (n == 0) return;
+  scn_keyframe *read = malloc(sizeof *read * (size_t)n);     /* in file order */
+  const cJSON **node = malloc(sizeof *node * (size_t)n);
+  key_slot *slot = malloc(sizeof *slot * (size_t)n);
+  int *dups = malloc(sizeof *dups * (size_t)n);
+  int m = 0;
+  if (!read || !node || !slot || !dups) goto done;
   for (const cJSON *c = v->child; c; c = c->next) {
     float t;
     if (!scn_json_parse_float(c->string, &t) || t < 0) {
       SCN_DIAG(L, MR_ERROR, SCN_E_BAD_KEYTIME, c, "keyframe time \"%s\" is not a non-negative number", c->string);
       continue;
     }
-    scn_keyframe *k = &ch->keys[ch->n_keys];
+    scn_keyframe *k = &read[m];
     memset(k, 0, sizeof *k);
-    k->time = t;
+    k->time = t == 0 ? 0.0f : t; /* "-0" is 0 */
     if (!read_keyframe(L, c, k)) continue;
-    /* an equal time replaces the earlier key (as a later duplicate JSON key would) */
-    int dup = -1;
-    for (int i = 0; i < ch->n_keys; i++)
-      if (ch->keys[i].time == t) dup = i;
-    if (dup >= 0) {
-      SCN_DIAG(L, MR_WARNING, SCN_W_DUPLICATE_KEY, c, "two keyframes at time %g: the later one is used", t);
-      ch->keys[dup] = *k;
-      continue;
-    }
-    ch->n_keys++;
+    node[m] = c;
+    slot[m] = (key_slot){k->time, m};
+    m++;
   }
-  free(order);
-  qsort(ch->keys, (size_t)ch->n_keys, sizeof *ch->keys, key_cmp);
+  if (m > 1) qsort(slot, (size_t)m, sizeof *slot, slot_cmp);
+  int n_dups = 0, n_keys = 0;
+  for (int i = 0; i < m; i++) {
+    bool last_of_run = i + 1 == m || slot[i + 1].time != slot[i].time;
+    bool first_of_run = i == 0 || slot[i - 1].time != slot[i].time;
+    if (!first_of_run) dups[n_dups++] = slot[i].order;
+    if (last_of_run) slot[n_keys++] = slot[i];
+  }
+  if (n_dups > 1) qsort(dups, (size_t)n_dups, sizeof *dups, int_cmp); /* report in file order */
+  for (int i = 0; i < n_dups; i++)
+    SCN_DIAG(L, MR_WARNING, SCN_W_DUPLICATE_KEY, node[dups[i]], "two keyframes at time %g: the later one is used",
+             read[dups[i]].time);
+  ch->keys = MR_ARENA_NEW(L->arena, scn_keyframe, n_keys > 0 ? n_keys : 1);
+  if (!ch->keys) goto done;
+  for (int i = 0; i < n_keys; i++) ch->keys[i] = read[slot[i].order];
+  ch->n_keys = n_keys;
+done:
+  free(read);
+  free(node);
+  free(slot);
+  free(dups);
 }
 
 static void read_bone_anim(scn_load *L, const cJSON *bj, scn_bone_anim *b, float *last_time) {
@@ -268,25 +307,33 @@ static bool read_animation(scn_load *L, const cJSON *aj, scn_animation *a) {
   const cJSON *tl = scn_json_get(aj, "timeline");
   if (cJSON_IsObject(tl)) {
     int n = cJSON_GetArraySize(tl);
-    a->timeline = MR_ARENA_NEW(L->arena, scn_timeline_entry, n > 0 ? n : 1);
-    for (const cJSON *e = tl->child; e && a->timeline; e = e->next) {
+    if (n > SCN_MAX_KEYFRAMES) {
+      SCN_DIAG(L, MR_ERROR, SCN_E_LIMIT, tl, "too many timeline entries (%d; limit is %d): the timeline is ignored", n,
+               SCN_MAX_KEYFRAMES);
+      n = 0;
+    }
+    scn_timeline_entry *read = n > 0 ? malloc(sizeof *read * (size_t)n) : NULL;
+    key_slot *slot = n > 0 ? malloc(sizeof *slot * (size_t)n) : NULL;
+    int m = 0;
+    for (const cJSON *e = tl->child; e && read && slot; e = e->next) {
       float t;
       if (!scn_json_parse_float(e->string, &t) || t < 0) {
         SCN_DIAG(L, MR_ERROR, SCN_E_BAD_KEYTIME, e, "timeline time \"%s\" is not a non-negative number", e->string);
         continue;
       }
-      scn_timeline_entry *te = &a->timeline[a->n_timeline++];
-      te->time = t;
+      scn_timeline_entry *te = &read[m];
+      te->time = t == 0 ? 0.0f : t;
       te->stmts = read_statements(L, e, &te->n_stmts, false);
+      slot[m] = (key_slot){te->time, m};
+      m++;
       if (t > last) last = t;
     }
-    /* sort by time (stable insertion: few entries) */
-    for (int i = 1; i < a->n_timeline; i++)
-      for (int k = i; k > 0 && a->timeline[k - 1].time > a->timeline[k].time; k--) {
-        scn_timeline_entry t = a->timeline[k];
-        a->timeline[k] = a->timeline[k - 1];
-        a->timeline[k - 1] = t;
-      }
+    /* by time; entries at one time keep their file order (all of them run) */
+    if (m > 1) qsort(slot, (size_t)m, sizeof *slot, slot_cmp);
+    a->timeline = MR_ARENA_NEW(L->arena, scn_timeline_entry, m > 0 ? m : 1);
+    for (int i = 0; i < m && a->timeline; i++) a->timeline[a->n_timeline++] = read[slot[i].order];
+    free(read);
+    free(slot);
   } else if (tl) {
     SCN_DIAG(L, MR_ERROR, SCN_E_TYPE, tl, "expected an object {time: statements}, found %s", scn_json_type_name(tl));
   }

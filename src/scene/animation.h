@@ -17,6 +17,10 @@ typedef struct scn_expr {
 
 typedef enum scn_lerp { SCN_LERP_LINEAR = 0, SCN_LERP_CATMULLROM, SCN_LERP_STEP } scn_lerp;
 
+/* Keyframes per channel and timeline entries per animation; more is SCN_E_LIMIT (3014) and the
+ * channel or timeline is ignored. Vanilla's largest channel has 52 keys (bee wings). */
+#define SCN_MAX_KEYFRAMES 65536
+
 typedef struct scn_keyframe {
   float time;          /* seconds; keys sorted ascending, unique */
   scn_expr pre[3];     /* missing pre = post (resolved at load) */

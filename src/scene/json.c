@@ -29,13 +29,53 @@ struct scn_json {
   int n_nodes, cap_nodes;
   int32_t *hash; /* open addressing: index into nodes, -1 empty */
   size_t hash_cap;
+  uint32_t *lines; /* byte offset where each line starts (lines[0] = 0); NULL: scan the text */
+  size_t n_lines;
 };
 
 /* ---- text position helpers ------------------------------------------------------------ */
 
+/* Line starts, so a diagnostic costs O(log lines) and not a scan from the top of the file (a
+ * 65536-key channel of duplicates pushes 65535 warnings). Same rule as mr_text_position: lines
+ * end at '\n'. False on out of memory (pos_of then falls back to mr_text_position). */
+static bool build_lines(scn_json *j) {
+  size_t n = 1;
+  for (size_t i = 0; i < j->len; i++) n += j->text[i] == '\n';
+  j->lines = malloc(n * sizeof *j->lines);
+  if (!j->lines) return false;
+  j->lines[0] = 0;
+  j->n_lines = 1;
+  for (size_t i = 0; i < j->len; i++)
+    if (j->text[i] == '\n') j->lines[j->n_lines++] = (uint32_t)(i + 1);
+  return true;
+}
+
+/* What mr_text_position(j->text, j->len, off, ...) gives, through the line index. */
+static void text_position(const scn_json *j, size_t off, int *line, int *col, size_t *ls, size_t *ll) {
+  if (!j->lines) {
+    mr_text_position(j->text, j->len, off, line, col, ls, ll);
+    return;
+  }
+  if (off > j->len) off = j->len;
+  size_t lo = 0, hi = j->n_lines; /* the last line start <= off */
+  while (hi - lo > 1) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (j->lines[mid] <= off) lo = mid;
+    else hi = mid;
+  }
+  /* the line's length is only used to copy its text (push_at keeps 511 bytes): a one-line
+   * file is not scanned to its end for every diagnostic */
+  size_t start = j->lines[lo], end = start, stop = j->len - start > 4096 ? start + 4096 : j->len;
+  while (end < stop && j->text[end] != '\n' && j->text[end] != '\r') end++;
+  if (line) *line = (int)lo + 1;
+  if (col) *col = (int)(off - start) + 1;
+  if (ls) *ls = start;
+  if (ll) *ll = end - start;
+}
+
 static void pos_of(const scn_json *j, size_t off, int *line, int *col, size_t *ls, size_t *ll) {
   size_t start = 0, length = 0;
-  mr_text_position(j->text, j->len, off, line, col, &start, &length);
+  text_position(j, off, line, col, &start, &length);
   if (start == 0 && j->bom) { /* the BOM is not a column */
     if (col && *col > (int)j->bom) *col -= (int)j->bom;
     start = j->bom < length ? j->bom : length;
@@ -410,6 +450,7 @@ void scn_json_destroy(scn_json *j) {
   free(j->text);
   free(j->nodes);
   free(j->hash);
+  free(j->lines);
   free(j);
 }
 
@@ -444,6 +485,7 @@ scn_json *scn_json_parse(const char *file, const char *text, size_t len, mr_diag
   j->text[len] = 0;
   j->len = len;
   if (len >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) j->bom = 3;
+  build_lines(j); /* optional: positions fall back to a scan */
   memcpy(clean, text, len);
   clean[len] = 0;
 
