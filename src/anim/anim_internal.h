@@ -198,6 +198,8 @@ void anim_pose_matrices(anim_instance *I, const geo_model *g, const anim_acc *ac
 /* appearance */
 bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const float model_scale[3]);
 
+/* the value a position channel's `this` sees at rest (pivot − parent pivot; roots − (0,24,0)) */
+void anim_bone_local_position(const geo_model *g, int bi, float out[3]);
 /* rest rotation of a bone (§3.3: `rotation` ignored when equal to bind_pose_rotation) */
 void anim_bone_rest_rotation(const geo_bone *b, float out[3]);
 

@@ -14,6 +14,23 @@ void anim_bone_rest_rotation(const geo_bone *b, float out[3]) {
   for (int c = 0; c < 3; c++) out[c] = same ? 0.0f : b->rotation[c];
 }
 
+/* The rest value a position channel's `this` starts from: the bone's pivot relative to its
+ * parent's pivot, for a root relative to (0, 24, 0) — the legacy engine's (Java ModelPart)
+ * local position with y up. `"-16 - this"` (animation.wolf.setup, a port of Java's
+ * leg.setPos(-2.5, 16, 7)) thus sets an absolute local position; the offset Δ that enters
+ * §3.8 stays value − this. Evidence and the alternatives rejected: docs/animation.md. */
+void anim_bone_local_position(const geo_model *g, int bi, float out[3]) {
+  const geo_bone *b = &g->bones[bi];
+  const int p = b->parent;
+  if (p >= 0 && p < bi) {
+    for (int c = 0; c < 3; c++) out[c] = b->pivot[c] - g->bones[p].pivot[c];
+  } else {
+    out[0] = b->pivot[0];
+    out[1] = b->pivot[1] - 24.0f;
+    out[2] = b->pivot[2];
+  }
+}
+
 static void acc_rest(const geo_bone *b, anim_acc *a) {
   anim_bone_rest_rotation(b, a->rot);
   a->pos[0] = a->pos[1] = a->pos[2] = 0.0f;
@@ -55,8 +72,15 @@ static void apply_clip(anim_instance *I, const anim_op *op, int slot, const geo_
       const scn_channel *C = &ba->channels[ch];
       if (C->n_keys <= 0) continue;
       float *dst = ch == SCN_ROTATION ? B->rot : ch == SCN_POSITION ? B->pos : B->scl;
-      float v[3];
-      anim_channel_sample(I, C, op->sample, dst, v, g->bones[bi].name);
+      float v[3], this3[3];
+      const float *seen = dst;
+      if (ch == SCN_POSITION) {
+        /* `this` of a position channel sees the bone's local position, not only the offset */
+        anim_bone_local_position(g, bi, this3);
+        for (int c = 0; c < 3; c++) this3[c] += dst[c];
+        seen = this3;
+      }
+      anim_channel_sample(I, C, op->sample, seen, v, g->bones[bi].name);
       for (int c = 0; c < 3; c++) {
         if (!isfinite(v[c])) {
           /* the rest value stands in: this animation adds nothing to that component */
