@@ -56,11 +56,14 @@ typedef struct anim_locator {
   float world[16];
 } anim_locator;
 
+/* Texture slots per layer (vanilla uses at most 3); more are reported (E4002), not drawn. */
+#define ANIM_MAX_TEXTURES 4
+
 /* One render-controller layer whose condition held this frame (§2 step 5). */
 typedef struct anim_layer {
   const scn_render_controller *rc;
   const geo_model *geometry;        /* NULL = the layer draws nothing */
-  const scn_texture *textures[4];   /* slots in order */
+  const scn_texture *textures[ANIM_MAX_TEXTURES]; /* slots in order */
   int n_textures;
   anim_material *materials;
   int n_materials;

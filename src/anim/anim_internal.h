@@ -185,6 +185,14 @@ void anim_warn_once(anim_instance *I, uint64_t key, int code, const char *fmt, .
 #endif
     ;
 
+/* The same with a location: the file and JSON path the problem is in (the entity file if NULL). */
+void anim_warn_once_at(anim_instance *I, uint64_t key, int code, const char *file, const char *json_path,
+                       const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+
 /* clip.c: samples one channel at animation time t into out[3]; `this3` = accumulated values. */
 void anim_channel_sample(anim_instance *I, const scn_channel *ch, float t, const float this3[3], float out[3],
                          const char *bone);

@@ -2,6 +2,7 @@
  * slots, material and part_visibility per bone (last match wins), colours with `this`,
  * uv_anim and lighting flags; the §9 material classes; posed bounds of a frame. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -201,9 +202,9 @@ static const int *bone_rules(anim_instance *I, int rc_index, const scn_render_co
   int nm = rc ? rc->n_materials : 0, nv = rc ? rc->n_part_visibility : 0;
   for (int i = 0; i < g->n_bones; i++) {
     int m = -1, v = -1;
-    for (int r = 0; r < nm && r < 64; r++)
+    for (int r = 0; r < nm; r++)
       if (scn_pattern_match(rc->materials[r].pattern, g->bones[i].name)) m = r;
-    for (int r = 0; r < nv && r < 64; r++)
+    for (int r = 0; r < nv; r++)
       if (scn_pattern_match(rc->part_visibility[r].pattern, g->bones[i].name)) v = r;
     out[i] = m;
     out[g->n_bones + i] = v;
@@ -224,8 +225,11 @@ static void layer_bones_rules(anim_instance *I, mr_arena *arena, anim_layer *L, 
     rules = bone_rules(I, rc_index, rc, g, scratch);
   }
   int nm = rc ? rc->n_materials : 0, nv = rc ? rc->n_part_visibility : 0;
-  int rule_mat[64];
-  for (int r = 0; r < nm && r < 64; r++) {
+  /* sized to the data: every rule counts, however many the controller lists */
+  int *rule_mat = nm > 0 ? MR_ARENA_NEW(arena, int, nm) : NULL;
+  float *rule_vis = nv > 0 ? MR_ARENA_NEW(arena, float, nv) : NULL;
+  if ((nm > 0 && !rule_mat) || (nv > 0 && !rule_vis)) return;
+  for (int r = 0; r < nm; r++) {
     rule_mat[r] = -1;
     mol_value v = anim_eval(I, rc->materials[r].expr);
     const char *sn = resource_short(v, "material");
@@ -237,8 +241,7 @@ static void layer_bones_rules(anim_instance *I, mr_arena *arena, anim_layer *L, 
     rule_mat[r] = material_index(arena, L, mat_cap, name);
   }
   int fallback = -1;
-  float rule_vis[64];
-  for (int r = 0; r < nv && r < 64; r++) {
+  for (int r = 0; r < nv; r++) {
     float x = anim_eval_num(I, rc->part_visibility[r].expr, 1.0f);
     rule_vis[r] = isfinite(x) ? x : 1.0f;
   }
@@ -302,14 +305,23 @@ bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const f
       warn_resource(I, rc->geometry, "geometry", gv);
       continue;
     }
-    for (int t = 0; t < rc->n_textures && L->n_textures < 4; t++) {
+    if (rc->n_textures > ANIM_MAX_TEXTURES) {
+      char path[256];
+      snprintf(path, sizeof path, "render_controllers.%s.textures", rc->identifier);
+      anim_warn_once_at(I, (uint64_t)(uintptr_t)rc * 13u + 7u, ANIM_W_MISSING_ANIM, rc->file, path,
+                        "%s: %s (at %s) lists %d textures; a layer has at most %d texture slots, textures[%d] "
+                        "and later are not drawn",
+                        I->entity->identifier, rc->file ? rc->file : "?", path, rc->n_textures, ANIM_MAX_TEXTURES,
+                        ANIM_MAX_TEXTURES);
+    }
+    for (int t = 0; t < rc->n_textures && L->n_textures < ANIM_MAX_TEXTURES; t++) {
       mol_value tv = anim_eval(I, rc->textures[t]);
       const char *ts = resource_short(tv, "texture");
       const scn_texture *tex = ts ? anim_entity_texture(E, ts) : NULL;
       if (!tex) warn_resource(I, rc->textures[t], "texture", tv);
       L->textures[L->n_textures++] = tex; /* NULL keeps the slot numbering */
     }
-    int mat_cap = (rc->n_materials < 64 ? rc->n_materials : 64) + 1;
+    int mat_cap = rc->n_materials + 1; /* one per rule + the entity default */
     L->materials = MR_ARENA_NEW(arena, anim_material, mat_cap);
     if (!L->materials || !layer_pose(I, arena, L, ms, &posed_slot)) {
       I->mctx.arrays = NULL;

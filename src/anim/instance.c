@@ -43,19 +43,32 @@ static bool seen_insert(anim_instance *I, uint64_t key) {
   return true;
 }
 
-void anim_warn_once(anim_instance *I, uint64_t key, int code, const char *fmt, ...) {
+static void warn_once_v(anim_instance *I, uint64_t key, int code, const char *file, const char *json_path,
+                        const char *fmt, va_list ap) {
   I->frame_warnings++;
   I->total_warnings++;
   if (!seen_insert(I, key ^ ((uint64_t)code << 48))) return;
   I->diag_warnings++;
   if (!I->diags) return;
   char msg[1024];
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  mr_loc loc = {file ? file : I->entity->file, 0, 0, json_path, NULL};
+  mr_warning(I->diags, code, &loc, "%s", msg);
+}
+
+void anim_warn_once(anim_instance *I, uint64_t key, int code, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(msg, sizeof msg, fmt, ap);
+  warn_once_v(I, key, code, NULL, NULL, fmt, ap);
   va_end(ap);
-  mr_loc loc = {I->entity->file, 0, 0, NULL, NULL};
-  mr_warning(I->diags, code, &loc, "%s", msg);
+}
+
+void anim_warn_once_at(anim_instance *I, uint64_t key, int code, const char *file, const char *json_path,
+                       const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  warn_once_v(I, key, code, file, json_path, fmt, ap);
+  va_end(ap);
 }
 
 static void molang_event(anim_instance *I, const mol_program *p) {
