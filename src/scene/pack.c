@@ -525,8 +525,8 @@ static scn_image *load_layer(scn_pack *p, int pack, const char *dir, const char 
     scn_decode_status st = data && img ? scn_image_decode(data, len, srgb, &p->arena, img, &w, &h) : SCN_DECODE_BAD;
     free(data);
     if (st != SCN_DECODE_OK) {
-      mr_warning(diags, SCN_W_TEXTURE_SET, &(mr_loc){.file = display}, "texture set layer \"%s\" cannot be decoded: ignored",
-                 name);
+      mr_warning(diags, SCN_W_TEXTURE_SET, &(mr_loc){.file = display}, "texture set layer \"%s\" cannot be decoded%s: ignored",
+                 name, st == SCN_DECODE_TRUNCATED ? " (truncated)" : "");
       return NULL;
     }
     return img;
@@ -600,16 +600,23 @@ int scn_pack_load_textures(scn_pack *p, const scn_entity *e, mr_diags *diags) {
       unsigned char *data = scn_read_file(t->t.path, 256u << 20, &len);
       int w = 0, h = 0;
       scn_decode_status st = data ? scn_image_decode(data, len, true, &p->arena, &t->t.image, &w, &h) : SCN_DECODE_BAD;
-      free(data);
       if (st == SCN_DECODE_TOO_BIG) {
         mr_error(diags, SCN_E_TEXTURE_TOO_BIG, &(mr_loc){.file = t->t.path},
                  "image is %dx%d, more than the limit of %dx%d (%u pixels): refused before decoding, a placeholder is used",
                  w, h, SCN_MAX_TEXTURE_DIM, SCN_MAX_TEXTURE_DIM, SCN_MAX_TEXTURE_PIXELS);
+      } else if (st == SCN_DECODE_TRUNCATED) {
+        uint64_t need = 0;
+        scn_image_fits(data, len, &need);
+        mr_warning(diags, SCN_W_TEXTURE_DECODE, &(mr_loc){.file = t->t.path},
+                   "image is truncated: its %dx%d %s header needs at least %llu bytes, the file has %zu: a "
+                   "magenta/black placeholder is used",
+                   w, h, scn_image_format(data, len), (unsigned long long)need, len);
       } else if (st != SCN_DECODE_OK) {
         mr_warning(diags, SCN_W_TEXTURE_DECODE, &(mr_loc){.file = t->t.path},
                    "image cannot be decoded (%s): a magenta/black placeholder is used",
                    st == SCN_DECODE_MEMORY ? "out of memory" : "truncated or not a PNG/TGA/JPEG");
       }
+      free(data);
       if (st != SCN_DECODE_OK) {
         t->t.image = p->placeholder;
         t->t.placeholder = true;

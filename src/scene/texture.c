@@ -58,15 +58,89 @@ static float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : powf(
 /* True when every chunk of a PNG up to IEND fits in the file (len bytes). stb_image grows its
  * IDAT buffer to the length a chunk announces before reading it, so a 200-byte file announcing
  * a 1 GB IDAT costs a gigabyte (found by fuzz_texture); such a file is truncated: refuse it. */
-static bool png_chunks_fit(const unsigned char *data, size_t len) {
+static bool png_chunks_fit(const unsigned char *data, size_t len, uint64_t *need) {
   size_t off = 8;
   while (off + 12 <= len) {
     uint32_t n = (uint32_t)data[off] << 24 | (uint32_t)data[off + 1] << 16 | (uint32_t)data[off + 2] << 8 | data[off + 3];
-    if (n > len - off - 12) return false; /* length, type and CRC take 12 bytes */
+    if (n > len - off - 12) { /* length, type and CRC take 12 bytes */
+      *need = (uint64_t)off + 12 + n;
+      return false;
+    }
     if (memcmp(data + off + 4, "IEND", 4) == 0) return true;
     off += 12 + (size_t)n;
   }
-  return false; /* no IEND: truncated */
+  *need = (uint64_t)off + 12; /* no IEND: truncated */
+  return false;
+}
+
+static unsigned le16(const unsigned char *p) { return (unsigned)p[0] | (unsigned)p[1] << 8; }
+
+static bool bits_ok(unsigned b) { return b == 8 || b == 15 || b == 16 || b == 24 || b == 32; }
+
+/* stbi__tga_test's rules (stb_image 2.27): stb_image tries TGA last and every other format it
+ * knows has a second byte above 1, so a header passing these is decoded as TGA. */
+static bool tga_header(const unsigned char *d, size_t len) {
+  if (len < 18 || d[1] > 1) return false;
+  if (d[1] == 1) {
+    if ((d[2] != 1 && d[2] != 9) || !bits_ok(d[7]) || (d[16] != 8 && d[16] != 16)) return false;
+  } else if (d[2] != 2 && d[2] != 3 && d[2] != 10 && d[2] != 11) {
+    return false;
+  }
+  return le16(d + 12) >= 1 && le16(d + 14) >= 1 && bits_ok(d[16]);
+}
+
+/* What stbi__tga_load reads: header, id, (indexed) palette_start bytes and the palette, then
+ * width·height pixels of (bpp+7)/8 bytes, raw or as RLE packets. Past the end stb reads zeros
+ * (RLE) or leaves the malloc'd rows as they were (raw), after allocating width·height·4. */
+static bool tga_fits(const unsigned char *d, size_t len, uint64_t *need) {
+  uint64_t off = 18 + (uint64_t)d[0];
+  if (d[1] == 1) off += le16(d + 3) + (uint64_t)le16(d + 5) * ((d[7] + 7u) / 8u);
+  uint64_t npix = (uint64_t)le16(d + 12) * le16(d + 14), pb = (d[16] + 7u) / 8u;
+  if (d[2] < 8) {
+    *need = off + npix * pb;
+    return *need <= len;
+  }
+  uint64_t pos = off, done = 0;
+  while (done < npix) {
+    if (pos >= len) { /* the data ends between packets: the rest, at its shortest (runs of 128) */
+      *need = pos + (npix - done + 127) / 128 * (1 + pb);
+      return false;
+    }
+    unsigned cmd = d[pos];
+    uint64_t count = 1 + (cmd & 127u);
+    if (count > npix - done) count = npix - done; /* stb stops at the last pixel */
+    uint64_t bytes = 1 + ((cmd & 128u) ? pb : count * pb);
+    if (pos + bytes > len) { /* a packet cut short */
+      *need = pos + bytes;
+      return false;
+    }
+    pos += bytes;
+    done += count;
+  }
+  return true;
+}
+
+const char *scn_image_format(const unsigned char *data, size_t len) {
+  if (len >= 8 && memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0) return "PNG";
+  if (len >= 3 && data[0] == 0xff && data[1] == 0xd8 && data[2] == 0xff) return "JPEG";
+  if (tga_header(data, len)) return "TGA";
+  return NULL;
+}
+
+bool scn_image_fits(const unsigned char *data, size_t len, uint64_t *need) {
+  const char *f = scn_image_format(data, len);
+  *need = 0;
+  if (!f) return true; /* not ours to measure: scn_image_decode refuses it */
+  if (f[0] == 'P') return png_chunks_fit(data, len, need);
+  if (f[0] == 'T') return tga_fits(data, len, need);
+  /* JPEG: every 8x8 block of the full-resolution component has a Huffman-coded DC value (at
+   * least one bit) in a baseline scan and in a progressive DC scan alike; stb allocates the
+   * whole image (progressive: all coefficients) from the SOF header before reading any. */
+  int w, h, c;
+  if (len > INT32_MAX || !stbi_info_from_memory(data, (int)len, &w, &h, &c) || w <= 0 || h <= 0) return true;
+  uint64_t blocks = (uint64_t)((w + 7) / 8) * (uint64_t)((h + 7) / 8);
+  *need = blocks / 8;
+  return len >= *need;
 }
 
 scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool srgb, mr_arena *arena, scn_image *out,
@@ -91,7 +165,9 @@ scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool s
   if (w <= 0 || h <= 0 || w > SCN_MAX_TEXTURE_DIM || h > SCN_MAX_TEXTURE_DIM ||
       (uint64_t)w * (uint64_t)h > SCN_MAX_TEXTURE_PIXELS)
     return SCN_DECODE_TOO_BIG; /* refused before a pixel is allocated */
-  if (len >= 8 && memcmp(data, "\x89PNG\r\n\x1a\n", 8) == 0 && !png_chunks_fit(data, len)) return SCN_DECODE_BAD;
+  if (!scn_image_format(data, len)) return SCN_DECODE_BAD; /* BMP, GIF, PSD... are not textures */
+  uint64_t need;
+  if (!scn_image_fits(data, len, &need)) return SCN_DECODE_TRUNCATED; /* before stb allocates w·h */
   int dw, dh, dc;
   unsigned char *px = stbi_load_from_memory(data, (int)len, &dw, &dh, &dc, 4);
   if (!px) return SCN_DECODE_BAD;

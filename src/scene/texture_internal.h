@@ -5,6 +5,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 
 #include <cJSON.h>
 
@@ -17,13 +18,23 @@ typedef enum scn_decode_status {
   SCN_DECODE_OK = 0,
   SCN_DECODE_BAD,     /* not an image stb can read, or truncated */
   SCN_DECODE_TOO_BIG, /* the header announces more than SCN_MAX_TEXTURE_DIM / _PIXELS */
-  SCN_DECODE_MEMORY
+  SCN_DECODE_MEMORY,
+  SCN_DECODE_TRUNCATED /* the file is shorter than its header's pixels need (scn_image_fits) */
 } scn_decode_status;
 
 /* Fills img with the magenta/black checker; pixels holds SCN_PLACEHOLDER_SIZE² · 4 floats. */
 void scn_placeholder_image(scn_image *img, float *pixels);
 /* Reads a whole file (NULL if unreadable or larger than limit). malloc'd, NUL-terminated. */
 unsigned char *scn_read_file(const char *path, size_t limit, size_t *len);
+/* The image format of data by its header: "PNG", "JPEG", "TGA" (a header stb_image reads as
+ * TGA), or NULL for anything else (stb_image's other formats are not Bedrock textures). */
+const char *scn_image_format(const unsigned char *data, size_t len);
+/* False when the file is shorter than the pixels its header announces can be stored in, so
+ * nothing is allocated for them: PNG chunks must fit; an uncompressed TGA needs exactly its
+ * header, id, palette and width·height pixels; an RLE TGA's packets are walked (1 + pixel
+ * bytes per run of at most 128); a JPEG needs at least one bit per 8x8 block of the size
+ * stb_image_info reports. *need: the least number of bytes the file must have (when false). */
+bool scn_image_fits(const unsigned char *data, size_t len, uint64_t *need);
 /* Decodes PNG/TGA/JPEG from memory into linear float RGBA in the arena (srgb: decode sRGB
  * colour; false for data layers such as MER and normal maps). w/h: the header's size. */
 scn_decode_status scn_image_decode(const unsigned char *data, size_t len, bool srgb, mr_arena *arena, scn_image *out,

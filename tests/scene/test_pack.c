@@ -252,7 +252,10 @@ static void test_base(void) {
     if (g) CHECK_STR(g->message, "texture \"textures/nothere\" not found (tried .tga, .png, .jpg, .jpeg): a magenta/black placeholder is used");
     const mr_diag *tr = find_diag(&td, SCN_W_TEXTURE_DECODE, NULL);
     CHECK(tr && ends_with(tr->file, "textures/trunc.png") && tr->level == MR_WARNING);
-    if (tr) CHECK_STR(tr->message, "image cannot be decoded (truncated or not a PNG/TGA/JPEG): a magenta/black placeholder is used");
+    /* trunc.png: 318 bytes of a 624-byte file, its IDAT cut (chunk at 8+25: 8 + 25 + 12 + 579 = 624) */
+    if (tr)
+      CHECK_STR(tr->message, "image is truncated: its 64x64 PNG header needs at least 624 bytes, the file has 318: a "
+                             "magenta/black placeholder is used");
     const mr_diag *hg = find_diag(&td, SCN_E_TEXTURE_TOO_BIG, NULL);
     CHECK(hg && ends_with(hg->file, "textures/huge.png") && hg->level == MR_ERROR);
     if (hg)

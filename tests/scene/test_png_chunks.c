@@ -30,10 +30,15 @@ int main(void) {
   unsigned char *bad = malloc(len);
   memcpy(bad, png, len);
   bad[33] = 0x3a, bad[34] = 0x00, bad[35] = 0x00, bad[36] = 0x74;
-  CHECK_INT(decode(bad, len, &w), SCN_DECODE_BAD);
+  CHECK_INT(decode(bad, len, &w), SCN_DECODE_TRUNCATED);
+  uint64_t need = 0;
+  CHECK(!scn_image_fits(bad, len, &need));
+  CHECK_INT(need, 33 + 12 + 0x3a000074ull); /* that chunk: length, type, data, CRC */
   CHECK_INT(w, w_ok); /* the header's size is still reported (pack.c names it in the warning) */
   /* one byte short: the IEND chunk no longer fits */
-  CHECK_INT(decode(png, len - 1, &w), SCN_DECODE_BAD);
+  CHECK_INT(decode(png, len - 1, &w), SCN_DECODE_TRUNCATED);
+  CHECK(!scn_image_fits(png, len - 1, &need));
+  CHECK_INT(need, len); /* IEND is the last 12 bytes */
   /* bytes after IEND are ignored, as stb does */
   unsigned char *longer = malloc(len + 4);
   memcpy(longer, png, len);
