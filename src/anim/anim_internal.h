@@ -130,6 +130,7 @@ struct anim_instance {
   struct {
     float anim_time, lerp_alpha, delta, life_time;
     int ctrl_node;                /* -1 = none */
+    bool settling;                /* controller transitions settling a still: *_animation_finished read 0 */
     const geo_model *geo;
     int frame;
   } ev;

@@ -691,6 +691,43 @@ static void state_variables(anim_instance *I, const scn_state *st) {
   }
 }
 
+/* Transitions in an offline still or at frame 0: at most this many hops (§5). */
+#define ANIM_SETTLE_HOPS 16
+
+/* The target of the first transition of `st` whose condition is non-zero, or −1. */
+static int first_transition(anim_instance *I, const scn_state *st, int n_states) {
+  for (int t = 0; t < st->n_transitions; t++) {
+    const scn_transition *tr = &st->transitions[t];
+    if (tr->target < 0 || tr->target >= n_states || !tr->condition) continue;
+    if (anim_eval_num(I, tr->condition, 0.0f) != 0.0f) return tr->target;
+  }
+  return -1;
+}
+
+/* Switches controller `c` (node ni) from state `st` to `target` at frame f: on_exit, the
+ * cross-fade (only when `blend` and the old state has blend_transition), the new state's
+ * instances restarted, on_entry and its state variables. */
+static void switch_state(anim_instance *I, int ni, anim_ctrl_state *c, const scn_state *st, int target, int f,
+                         bool blend) {
+  const scn_controller *C = I->nodes[ni].ctrl;
+  int old = c->state;
+  run_stmts(I, st->on_exit, st->n_on_exit);
+  if (c->blend_from >= 0) reset_state(I, ni, c->blend_from);
+  c->blend_from = -1;
+  if (blend && old != target && (st->blend_time > 0.0f || st->n_blend_curve > 0)) {
+    c->blend_from = old;
+    c->blend_frame = f;
+  } else {
+    reset_state(I, ni, old);
+  }
+  reset_state(I, ni, target);
+  c->state = target;
+  c->entry_frame = f;
+  const scn_state *ns = &C->states[target];
+  run_stmts(I, ns->on_entry, ns->n_on_entry);
+  state_variables(I, ns);
+}
+
 static void tick_children(anim_instance *I, int ni, int s, float w, float xf) {
   const anim_node *n = &I->nodes[ni];
   int first = n->state_first[s], count = n->state_count[s];
@@ -706,6 +743,7 @@ static void tick_ctrl(anim_instance *I, int ni, float w, float xf) {
   int saved_ctx = I->ev.ctrl_node;
   I->ev.ctrl_node = ni;
   I->ev.anim_time = 0.0f;
+  const bool first_tick = !c->started;
   if (!c->started) {
     c->started = true;
     c->state = C->initial_state >= 0 && C->initial_state < C->n_states ? C->initial_state : 0;
@@ -715,30 +753,29 @@ static void tick_ctrl(anim_instance *I, int ni, float w, float xf) {
   }
   const scn_state *st = &C->states[c->state];
   state_variables(I, st);
-  for (int t = 0; t < st->n_transitions; t++) {
-    const scn_transition *tr = &st->transitions[t];
-    if (tr->target < 0 || tr->target >= C->n_states || !tr->condition) continue;
-    if (anim_eval_num(I, tr->condition, 0.0f) == 0.0f) continue;
-    /* switch: at most one transition per frame (§5 step 2) */
-    int old = c->state, target = tr->target;
-    run_stmts(I, st->on_exit, st->n_on_exit);
-    if (c->blend_from >= 0) reset_state(I, ni, c->blend_from);
-    c->blend_from = -1;
-    bool blend = old != target && (st->blend_time > 0.0f || st->n_blend_curve > 0);
-    if (blend) {
-      c->blend_from = old;
-      c->blend_frame = f;
-    } else {
-      reset_state(I, ni, old);
+  /* A still, and a controller's first frame at frame 0, settle (§5 offline recipe): up to
+   * ANIM_SETTLE_HOPS transitions in this frame, all/any_animation_finished read 0, no
+   * cross-fade, and a hop back to a state already visited in this frame stops the chain
+   * (an oscillation keeps the state reached before it). Otherwise one transition per frame. */
+  const bool settle = I->fixed_anim || (first_tick && f == 0);
+  const int max_hops = settle ? ANIM_SETTLE_HOPS : 1;
+  int visited[ANIM_SETTLE_HOPS + 1], n_visited = 0;
+  visited[n_visited++] = c->state;
+  const bool saved_settling = I->ev.settling;
+  I->ev.settling = settle;
+  for (int hop = 0; hop < max_hops; hop++) {
+    int target = first_transition(I, st, C->n_states);
+    if (target < 0) break;
+    if (settle) {
+      bool seen = false;
+      for (int k = 0; k < n_visited; k++) seen = seen || visited[k] == target;
+      if (seen) break;
+      visited[n_visited++] = target;
     }
-    reset_state(I, ni, target);
-    c->state = target;
-    c->entry_frame = f;
+    switch_state(I, ni, c, st, target, f, !settle);
     st = &C->states[target];
-    run_stmts(I, st->on_entry, st->n_on_entry);
-    state_variables(I, st);
-    break;
   }
+  I->ev.settling = saved_settling;
   float p = 1.0f;
   if (c->blend_from >= 0) {
     const scn_state *os = &C->states[c->blend_from];

@@ -165,7 +165,7 @@ static mol_value q_distance_auto(void *user, const mol_call *c) {
 /* Controller queries: the enclosing controller's current state (§5 step 4). */
 static bool ctrl_finished(anim_instance *I, bool all) {
   int cn = I->ev.ctrl_node;
-  if (cn < 0) return false;
+  if (cn < 0 || I->ev.settling) return false; /* settling a still: treated as 0 (§5) */
   const anim_node *n = &I->nodes[cn];
   const anim_ctrl_state *cs = &I->sim.ctrls[n->slot];
   if (!cs->started) return false;

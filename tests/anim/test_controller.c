@@ -82,27 +82,106 @@ int main(void) {
     CHECK_NEAR(fx_frame_bone(&r, 24, 0, &F)->local_rotation[1], -170.0, 1e-3);
     fx_run_end(&r);
   }
-  /* one transition per frame: A → B → C (all conditions true) takes two frames */
+  /* chained transitions (§5): a controller's first frame at frame 0 and a still settle up to 16
+   * hops; later in a sequence one transition per frame */
   {
+    /* S0 → S1 → … → S19; S_k plays animation a(k mod 15), rotation x = k mod 15 (the fixture
+     * entity holds 16 animation entries) */
+    enum { NS = 20, NA = 15 };
     scn_entity *e = fx_entity(&F, "t:hops", G);
-    scn_controller *c = fx_ctrl(&F, "controller.animation.hops", 3);
-    const char *names[3] = {"A", "B", "C"}, *an[3] = {"a", "b", "c"}, *vals[3] = {"1", "2", "3"};
-    for (int s = 0; s < 3; s++) {
+    scn_controller *c = fx_ctrl(&F, "controller.animation.hops", NS);
+    static char names[NS][8], an[NS][8], vals[NS][8];
+    for (int s = 0; s < NS; s++) {
+      snprintf(names[s], sizeof names[s], "S%d", s);
       c->states[s].name = names[s];
-      fx_state_anims(&F, &c->states[s], 1, &an[s], NULL);
-      fx_entity_anim(e, an[s], const_anim(an[s], 0, vals[s], SCN_LOOP_REPEAT, 0), NULL);
+      if (s < NA) {
+        snprintf(an[s], sizeof an[s], "a%d", s);
+        snprintf(vals[s], sizeof vals[s], "%d", s);
+        fx_entity_anim(e, an[s], const_anim(an[s], 0, vals[s], SCN_LOOP_REPEAT, 0), NULL);
+      }
+      const char *one_anim[1] = {an[s % NA]};
+      fx_state_anims(&F, &c->states[s], 1, one_anim, NULL);
     }
-    int t1[1] = {1}, t2[1] = {2};
+    fx_animate(&F, e, fx_entity_anim(e, "ctrl", NULL, c), NULL);
+    int tgt[1];
     const char *one[1] = {"1"};
-    fx_state_transitions(&F, &c->states[0], 1, t1, one);
-    fx_state_transitions(&F, &c->states[1], 1, t2, one);
+    /* (a) chain of 3 (S0→S1→S2→S3, S3 has no transition): frame 0 settles in S3 (x = 3) */
+    for (int s = 0; s < 3; s++) {
+      tgt[0] = s + 1;
+      fx_state_transitions(&F, &c->states[s], 1, tgt, one);
+    }
+    fx_run r;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 3.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "S3");
+    CHECK_NEAR(r.fr.controllers[0].state_time, 0.0, 1e-6);
+    fx_run_end(&r);
+    /* (b) the hop limit: S0→…→S19 all true stops after 16 hops in S16 */
+    for (int s = 0; s < NS - 1; s++) {
+      tgt[0] = s + 1;
+      fx_state_transitions(&F, &c->states[s], 1, tgt, one);
+    }
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 1.0, 1e-6); /* 16 mod 15 */
+    CHECK_STR(r.fr.controllers[0].state, "S16");
+    /* after frame 0: one hop per frame (S17 at frame 1, S18 at frame 2) */
+    CHECK_NEAR(fx_frame_bone(&r, 1, 0, &F)->local_rotation[0], 2.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "S17");
+    CHECK_NEAR(fx_frame_bone(&r, 2, 0, &F)->local_rotation[0], 3.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "S18");
+    fx_run_end(&r);
+    /* (c) an oscillation S0 → S1 → S2 → S0 stops before revisiting S0: S2 */
+    tgt[0] = 0;
+    fx_state_transitions(&F, &c->states[2], 1, tgt, one);
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 2.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "S2");
+    fx_run_end(&r);
+    /* (d) gated on life_time ≥ 1 (S0→S1→S2→S3): in a sequence the chain starts at frame 20
+     * and takes one hop per frame (S1, S2, S3 at frames 20, 21, 22); in a still (fixed
+     * anim_time) frame 20 settles in S3 at once */
+    const char *gate[1] = {"query.life_time >= 1.0"};
+    for (int s = 0; s < 3; s++) {
+      tgt[0] = s + 1;
+      fx_state_transitions(&F, &c->states[s], 1, tgt, gate);
+    }
+    c->states[3].n_transitions = 0;
+    CHECK(fx_run_begin(&F, &r, e, NULL, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 19, 0, &F)->local_rotation[0], 0.0, 1e-6);
+    CHECK_NEAR(fx_frame_bone(&r, 20, 0, &F)->local_rotation[0], 1.0, 1e-6);
+    CHECK_NEAR(fx_frame_bone(&r, 21, 0, &F)->local_rotation[0], 2.0, 1e-6);
+    CHECK_NEAR(fx_frame_bone(&r, 22, 0, &F)->local_rotation[0], 3.0, 1e-6);
+    fx_run_end(&r);
+    scn_scene_entity still;
+    memset(&still, 0, sizeof still);
+    still.fixed_anim_time = true;
+    still.anim_time = 0.0f;
+    CHECK(fx_run_begin(&F, &r, e, &still, 20));
+    CHECK_NEAR(fx_frame_bone(&r, 19, 0, &F)->local_rotation[0], 0.0, 1e-6);
+    CHECK_NEAR(fx_frame_bone(&r, 20, 0, &F)->local_rotation[0], 3.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "S3");
+    fx_run_end(&r);
+  }
+  /* (e) settling reads all_animations_finished as 0: A (no animation, so "all finished" in a
+   * sequence) → B on it stays in A at frame 0 and switches at frame 1 */
+  {
+    scn_entity *e = fx_entity(&F, "t:settle_finished", G);
+    scn_controller *c = fx_ctrl(&F, "controller.animation.settle_finished", 2);
+    c->states[0].name = "A";
+    c->states[1].name = "B";
+    const char *nb[1] = {"b"};
+    fx_state_anims(&F, &c->states[1], 1, nb, NULL);
+    int t1[1] = {1};
+    const char *fin[1] = {"query.all_animations_finished"};
+    fx_state_transitions(&F, &c->states[0], 1, t1, fin);
+    fx_entity_anim(e, "b", const_anim("animation.fin_b", 0, "7", SCN_LOOP_REPEAT, 0), NULL);
     fx_animate(&F, e, fx_entity_anim(e, "ctrl", NULL, c), NULL);
     fx_run r;
     CHECK(fx_run_begin(&F, &r, e, NULL, 20));
-    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 2.0, 1e-6);
+    CHECK_NEAR(fx_frame_bone(&r, 0, 0, &F)->local_rotation[0], 0.0, 1e-6);
+    CHECK_STR(r.fr.controllers[0].state, "A");
+    CHECK_NEAR(fx_frame_bone(&r, 1, 0, &F)->local_rotation[0], 7.0, 1e-6);
     CHECK_STR(r.fr.controllers[0].state, "B");
-    CHECK_NEAR(fx_frame_bone(&r, 1, 0, &F)->local_rotation[0], 3.0, 1e-6);
-    CHECK_STR(r.fr.controllers[0].state, "C");
     fx_run_end(&r);
   }
   /* state variables with remap_curve {0: 0.2, 1: 0.7} driving a weight; clamped at the ends */
