@@ -139,8 +139,8 @@ bool molK_fold_binary(mol_op op, float a, float b, float *r) {
   return molK_fold_ok(*r);
 }
 
-/* Fills each temp copy pair's member list: every temp named `src.*` in this program whose
- * twin `dst.*` is also named in it. */
+/* Fills each temp copy pair's member list: every temp named `src.*` in this program, with its
+ * twin `dst.*` when that is named in it too (-1 otherwise: nothing to copy it to). */
 static bool finish_temp_pairs(mol_fs *fs, mr_arena *arena, mol_program *p) {
   p->ntemp_pairs = fs->ntp;
   if (!fs->ntp) return true;
@@ -156,14 +156,13 @@ static bool finish_temp_pairs(mol_fs *fs, mr_arena *arena, mol_program *p) {
     for (int t = 0; t < fs->ntemps; t++) {
       const char *tn = fs->temps[t];
       if (strncmp(tn, sn, sl) != 0 || tn[sl] != '.') continue;
-      for (int u = 0; u < fs->ntemps; u++) {
+      int twin = -1; /* none: the member is only tested for being set (OP_COPYT) */
+      for (int u = 0; u < fs->ntemps && twin < 0; u++) {
         const char *un = fs->temps[u];
-        if (strncmp(un, dn, dl) == 0 && strcmp(un + dl, tn + sl) == 0) {
-          pr->members[2 * pr->n] = u, pr->members[2 * pr->n + 1] = t;
-          pr->n++;
-          break;
-        }
+        if (strncmp(un, dn, dl) == 0 && strcmp(un + dl, tn + sl) == 0) twin = u;
       }
+      pr->members[2 * pr->n] = twin, pr->members[2 * pr->n + 1] = t;
+      pr->n++;
     }
   }
   return true;

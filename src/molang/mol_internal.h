@@ -28,8 +28,10 @@ typedef enum mol_op {
   OP_STOREV,     /* variable A = top (top stays) */
   OP_STORET, OP_STOREC,
   OP_STOREV_POP, OP_STORET_POP, OP_STOREC_POP,  /* a store whose value is dropped (statements) */
-  OP_COPYV,      /* copy the members of pair A (symtab) — top unchanged */
-  OP_COPYT,      /* copy the members of temp pair A (program) */
+  OP_COPYV,      /* copy the members of pair A (symtab); the top is the source's value loaded
+                    guarded: when unset it becomes 0, counted as an unset read only when no
+                    member of the source is set either (the store of the value follows) */
+  OP_COPYT,      /* the same for temp pair A (program) */
   OP_QUERY,      /* A = query id; extra word: nargs | member string index << 8 (0xffffff = none) */
   OP_QUERY_G,    /* same, NULL result kept for ?? */
   OP_MATH,       /* A = function index (mol_math_fns); pops its arity, pushes the result */
@@ -67,7 +69,8 @@ typedef enum mol_op {
 /* A struct copy `dst = src`: the (dst member, src member) id pairs to copy. */
 typedef struct mol_copy_pair {
   int dst, src;
-  int *members;   /* 2*n ints: dst, src, dst, src, … */
+  int *members;   /* 2*n ints: dst, src, dst, src, …; dst -1: a member of src without a twin
+                     (temps: only tested for being set) */
   int n, cap;
 } mol_copy_pair;
 

@@ -640,18 +640,20 @@ static void assignment(mol_parser *P, expdesc *e) {
   expr(P, &rhs);
   leave_level(P);
   bool copy = rhs.k == E_LOAD && rhs.name && rhs.op == e->op && rhs.op != OP_LOADC;
-  int src = rhs.arg;
-  discharge(P, &rhs, false);
+  int src = rhs.arg, pair = -1;
+  if (copy && e->op == OP_LOADV) {
+    pair = molS_copy_pair(P->syms, e->arg, src);
+  } else if (copy && e->op == OP_LOADT && src != e->arg) {
+    pair = molK_temp_pair(&P->fs, e->arg, src);
+    if (pair < 0) too_big(P);
+  }
+  /* A struct copy loads its source guarded and copies the members before the value is stored:
+   * `v.c = v.a` with only v.a.x set is no unset read (COPY* counts one only when neither the
+   * value nor any member is set, and turns an unset value into 0 as LOADV would). */
+  discharge(P, &rhs, pair >= 0);
+  if (pair >= 0) emit(P, e->op == OP_LOADV ? OP_COPYV : OP_COPYT, pair, 0);
   mol_op st = e->op == OP_LOADV ? OP_STOREV : e->op == OP_LOADT ? OP_STORET : OP_STOREC;
   emit(P, st, e->arg, 0);
-  if (copy && e->op == OP_LOADV) {
-    int pair = molS_copy_pair(P->syms, e->arg, src);
-    if (pair >= 0) emit(P, OP_COPYV, pair, 0);
-  } else if (copy && e->op == OP_LOADT && src != e->arg) {
-    int pair = molK_temp_pair(&P->fs, e->arg, src);
-    if (pair < 0) too_big(P);
-    emit(P, OP_COPYT, pair, 0);
-  }
   P->fs.side_effects = true;
   size_t pos = e->pos;
   init_exp(e, E_CODE, pos);

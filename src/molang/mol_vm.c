@@ -74,13 +74,26 @@ static bool values_equal(const mol_value *a, const mol_value *b) {
   return (a->kind == MOL_NUM ? a->num : 0.0f) == (b->kind == MOL_NUM ? b->num : 0.0f);
 }
 
-static void copy_members(mol_value *slots, int count, const mol_copy_pair *pr, mol_ctx *c, int space) {
+/* Copies the members of a struct copy; true when any member of the source is set. */
+static bool copy_members(mol_value *slots, int count, const mol_copy_pair *pr, mol_ctx *c, int space) {
+  bool any = false;
   for (int i = 0; i < pr->n; i++) {
     int d = pr->members[2 * i], s = pr->members[2 * i + 1];
-    if (d >= count || s >= count) continue;
+    if (d >= count || s >= count || s < 0) continue;
+    if (slots[s].kind != MOL_NULL) any = true;
+    if (d < 0) continue;
     slots[d] = slots[s];
     if (c->on_write && slots[d].kind != MOL_NULL) c->on_write(c->user, space, d, slots[d]);
   }
+  return any;
+}
+
+/* The source value of a struct copy, loaded guarded: unset reads 0 as OP_LOADV gives it, an
+ * unset read only when the struct has no member set either. */
+static inline void copy_value(mol_value *top, bool any_member, mol_ctx *c) {
+  if (top->kind != MOL_NULL) return;
+  if (!any_member) c->stats.unset_variable++;
+  top->kind = MOL_NUM, top->num = 0.0f;
 }
 
 /* Dispatch: computed goto where the compiler has it (one indirect jump per instruction, each
@@ -231,11 +244,11 @@ vm_next:
   }
   VM_CASE(OP_COPYV) {
     const mol_copy_pair *pr = c->syms ? molS_pair(c->syms, a) : NULL;
-    if (pr && vars) copy_members(vars, nvars, pr, c, MOL_SPACE_VARIABLE);
+    copy_value(top, pr && vars && copy_members(vars, nvars, pr, c, MOL_SPACE_VARIABLE), c);
     VM_NEXT();
   }
   VM_CASE(OP_COPYT) {
-    copy_members(temps, p->ntemps, &p->temp_pairs[a], c, MOL_SPACE_TEMP);
+    copy_value(top, copy_members(temps, p->ntemps, &p->temp_pairs[a], c, MOL_SPACE_TEMP), c);
     VM_NEXT();
   }
   VM_CASE(OP_QUERY)

@@ -40,6 +40,14 @@ grep -q '<expression>:1:4:' "$tmp/err" || fail "syntax error position: $(cat "$t
 expect_rc 0 eval 'q.nothing_bound + 1'
 grep -q 'unknown query' "$tmp/err" || fail "no unknown-query warning: $(cat "$tmp/err")"
 expect_rc 3 --strict eval 'q.nothing_bound + 1'
+# a struct copy of a struct whose value is unset is no unset read, so --strict passes; the
+# members are copied before the value is stored
+got=$("$bin" --strict eval --writes 'v.a.x = 1; v.a.y = 2; v.c = v.a; return v.c.y;' 2>"$tmp/err"); rc=$?
+[ "$rc" -eq 0 ] && [ ! -s "$tmp/err" ] || fail "--strict struct copy exited $rc: $(cat "$tmp/err")"
+[ "$got" = "$(printf '2\nvariable.a.x = 1\nvariable.a.y = 2\nvariable.c.x = 1\nvariable.c.y = 2\nvariable.c = 0')" ] ||
+  fail "struct copy --writes printed '$got'"
+expect_rc 3 --strict eval 'v.c = v.nothing; return 1;' # nothing to copy: still an unset read
+grep -q 'read of an unset variable.*\[E2102\]' "$tmp/err" || fail "unset copy source: $(cat "$tmp/err")"
 # usage errors
 expect_rc 2 eval
 expect_rc 2 eval '1' '2'

@@ -248,6 +248,32 @@ static void structs(mt_env *e) {
   /* self copy and copying into a member of itself do not loop */
   EXPECT_NUM(e, "v.s.x = 1; v.s = v.s; return v.s.x;", 1);
   EXPECT_NUM(e, "v.r.x = 2; v.r.in = v.r; return v.r.x;", 2);
+
+  /* A struct copy reads the struct, not only its value: a source whose members are set is no
+   * unset read (it was one, fatal under --strict). The value itself reads 0 as before; a source
+   * with nothing set at all is still one unset read. */
+  static const struct {
+    const char *src;
+    float want;
+    unsigned unset;
+  } copies[] = {
+      {"v.a.x = 1; v.a.y = 2; v.c = v.a; return v.c.y;", 2, 0},
+      {"v.a.x = 1; v.c = v.a; return v.c;", 0, 0},            /* the copied value: 0, set */
+      {"v.a.x = 1; v.c = v.a; return v.c ?? 7;", 0, 0},
+      {"v.k = 5; v.c = v.k; return v.c;", 5, 0},
+      {"v.c = v.nothing_here; return v.c;", 0, 1},            /* nothing to copy */
+      {"t.a.x = 3; t.c = t.a; return t.c.x;", 3, 0},
+      {"t.a.x = 3; t.c = t.a; return t.a.x;", 3, 0},          /* a member without a twin */
+      {"t.c = t.nothing_here; return 1;", 1, 1},
+      {"v.a.x = 1; v.c = v.a; return v.c.y;", 0, 1},          /* v.c.y: a real unset read */
+  };
+  for (size_t i = 0; i < sizeof copies / sizeof copies[0]; i++) {
+    memset(&e->ctx.stats, 0, sizeof e->ctx.stats);
+    EXPECT_NUM(e, copies[i].src, copies[i].want);
+    CHECK_MSG(e->ctx.stats.unset_variable == copies[i].unset, "%s: %u unset reads, want %u", copies[i].src,
+              (unsigned)e->ctx.stats.unset_variable, copies[i].unset);
+  }
+  memset(&e->ctx.stats, 0, sizeof e->ctx.stats);
 }
 
 static void side_effect_flags(mt_env *e) {
