@@ -19,12 +19,14 @@ typedef struct run {
   scn_scene_entity pl;
 } run;
 
-static bool run_frame0(run *r, const char *id, scn_override *q, int nq) {
+static bool run_frame0v(run *r, const char *id, scn_override *q, int nq, scn_override *v, int nv) {
   memset(r, 0, sizeof *r);
   mr_arena_init(&r->arena, 0);
   r->pl.identifier = r->pl.name = id;
   r->pl.queries = q;
   r->pl.n_queries = nq;
+  r->pl.variables = v;
+  r->pl.n_variables = nv;
   const scn_entity *e = scn_pack_entity(P, id);
   CHECK_MSG(e != NULL, "entity %s", id);
   if (!e) return false;
@@ -35,6 +37,13 @@ static bool run_frame0(run *r, const char *id, scn_override *q, int nq) {
   bool ok = anim_instance_frame(r->inst, 0, &r->arena, &r->fr, &D) && r->fr.n_layers >= 1;
   CHECK_MSG(ok, "%s frame 0", id);
   return ok;
+}
+static bool run_frame0(run *r, const char *id, scn_override *q, int nq) { return run_frame0v(r, id, q, nq, NULL, 0); }
+static const char *ctrl_state(run *r, const char *ctrl) {
+  for (int i = 0; i < r->fr.n_controllers; i++)
+    if (r->fr.controllers[i].controller && strcmp(r->fr.controllers[i].controller, ctrl) == 0)
+      return r->fr.controllers[i].state ? r->fr.controllers[i].state : "(none)";
+  return "(absent)";
 }
 static void run_end(run *r) {
   anim_instance_destroy(r->inst);
@@ -142,6 +151,28 @@ static void test_parrot(void) {
   run_end(&r);
 }
 
+/* variable.attack_time starts at 0 (§8), so controller.animation.humanoid.attack (enderman)
+ * (`attack_time >= 0` → attacking) is in `attacking` at rest; at attack_time 0 that is the rest
+ * pose: animation.humanoid.attack.rotations gives rightarm x = sin(1 − (1 − 0)³·180) = sin(−179°)
+ * = −0.017452 and body y = sin(0)·11.46 − this = 0. With attack_time −1 it stays in `default`. */
+static void test_attack_default(void) {
+  run r;
+  float with_attack = 0.0f, without = 0.0f;
+  if (run_frame0(&r, "minecraft:enderman", NULL, 0)) {
+    CHECK_STR(ctrl_state(&r, "controller.animation.humanoid.attack"), "attacking");
+    with_attack = bone(&r, "rightArm")->local_rotation[0];
+    CHECK_NEAR(bone(&r, "body")->local_rotation[1], 0.0, 1e-5);
+    run_end(&r);
+  }
+  scn_override idle[1] = {{"variable.attack_time", -1.0f, NULL}};
+  if (run_frame0v(&r, "minecraft:enderman", NULL, 0, idle, 1)) {
+    CHECK_STR(ctrl_state(&r, "controller.animation.humanoid.attack"), "default");
+    without = bone(&r, "rightArm")->local_rotation[0];
+    run_end(&r);
+  }
+  CHECK_NEAR(with_attack - without, -0.017452, 1e-4);
+}
+
 int main(void) {
   const char *dir = MR_SHARED_DIR "/vanilla/resource_pack";
   struct stat st;
@@ -153,6 +184,7 @@ int main(void) {
     test_wolf();
     test_enderman();
     test_parrot();
+    test_attack_default();
     scn_pack_close(P);
   }
   mr_diags_fini(&D);
