@@ -316,7 +316,13 @@ bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
     size_t bl = (size_t)(paren - ov[i].name);
     const char *close = strrchr(paren, ')');
     size_t al = close && close > paren ? (size_t)(close - paren - 1) : 0;
-    if (bl >= sizeof base || al >= sizeof arg || !close) continue;
+    if (bl >= sizeof base || al >= sizeof arg || !close) {
+      anim_warn_once(I, (uint64_t)i * 0x9E3779B97F4A7C15ull + 11u, ANIM_W_MISSING_ANIM,
+                     "%s: query input '%.80s%s' is ignored: %s", I->entity->identifier, ov[i].name,
+                     strlen(ov[i].name) > 80 ? "…" : "",
+                     !close ? "no closing ')'" : "name or argument longer than 255 characters");
+      continue;
+    }
     memcpy(base, ov[i].name, bl), base[bl] = 0;
     memcpy(arg, paren + 1, al), arg[al] = 0;
     char *comma = strchr(arg, ',');

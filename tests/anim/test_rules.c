@@ -70,6 +70,24 @@ int main(void) {
   }
   for (int i = before; i < D.count; i++) printf("%s\n", D.items[i].message);
   anim_instance_destroy(in);
+  /* a per-argument query input that cannot be parsed is reported, not dropped silently */
+  {
+    scn_override bad[1] = {{"query.property('minecraft:unterminated'", 1.0f, NULL}};
+    scn_scene_entity pb;
+    memset(&pb, 0, sizeof pb);
+    pb.identifier = pb.name = "test:rules";
+    pb.queries = bad;
+    pb.n_queries = 1;
+    anim_options ob = {&pb, 20.0f};
+    int b0 = D.count;
+    anim_instance *ib = e ? anim_instance_create(P, e, &ob, &D) : NULL;
+    CHECK(ib != NULL);
+    int hits = 0;
+    for (int i = b0; i < D.count; i++)
+      hits += D.items[i].code == ANIM_W_MISSING_ANIM && strstr(D.items[i].message, "is ignored: no closing ')'") != NULL;
+    CHECK_INT(hits, 1);
+    anim_instance_destroy(ib);
+  }
   mr_arena_fini(&a);
   scn_pack_close(P);
   mr_diags_fini(&D);
