@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "diag.h"
+#include "pack.h"
 #include "scenefile.h"
 
 /* Documented exit codes (docs/cli.md). */
@@ -58,6 +59,18 @@ int cli_exit_for_diags(const cli_ctx *ctx);
  * "query.property('ns:p')='warm'" → an override with the canonical name (strdup'ed: the caller
  * frees name and str). False when the text is not NAME=NUMBER or NAME='STRING' for a query./variable. */
 bool cli_parse_set(const char *arg, scn_override *o);
+
+/* Code of the one note that summarises pack diagnostics outside what a command uses; printed
+ * without --verbose (unlike other notes), not under --quiet. */
+#define CLI_N_UNUSED_PACK_DIAGS 7001
+
+/* Moves what scn_pack_open pushed into `pack_diags` (a sink with strict off) to ctx->diags:
+ * diagnostics that concern the entities (scn_pack_diag_concerns) as they are — --strict
+ * promotes their warnings now — and the others only counted, into one note: "N warnings in
+ * files not used by ID; `mobrender info` lists them". With no entities (one is missing, so
+ * the reason may be anywhere) or pack NULL, everything is moved. pack_diags is left empty. */
+void cli_take_pack_diags(cli_ctx *ctx, mr_diags *pack_diags, const scn_pack *pack, const scn_entity *const *ents,
+                         int n_ents);
 
 /* Pack-stack options shared by info/pose/turntable/render: --pack DIR (repeatable). */
 #define CLI_MAX_PACKS 64

@@ -474,12 +474,16 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
   }
   if (time_s >= 0.0f) frame = (int)lroundf(time_s * fps);
 
-  pack = scn_pack_open(packs, n_packs, &ctx->diags);
+  mr_diags pack_diags; /* strict off: only what concerns the entity is judged (cli_take_pack_diags) */
+  mr_diags_init(&pack_diags);
+  pack = scn_pack_open(packs, n_packs, &pack_diags);
+  const scn_entity *E = pack ? scn_pack_entity(pack, ent.identifier) : NULL;
+  cli_take_pack_diags(ctx, &pack_diags, E ? pack : NULL, &E, E ? 1 : 0);
+  mr_diags_fini(&pack_diags);
   if (!pack) {
     rc = MR_EXIT_INPUT;
     goto done;
   }
-  const scn_entity *E = scn_pack_entity(pack, ent.identifier);
   if (!E) {
     mr_error(&ctx->diags, POSE_E_INPUT, NULL, "no client entity '%s' in the pack stack", ent.identifier ? ent.identifier : "");
     rc = MR_EXIT_INPUT;

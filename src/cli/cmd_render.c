@@ -322,6 +322,9 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   scn_light *lights = NULL;
   char pathbuf[PATH_MAX];
   uint64_t scene_hash = 0xcbf29ce484222325ULL;
+  mr_diags pack_diags; /* scn_pack_open's, strict off: filtered to what the scene uses */
+  mr_diags_init(&pack_diags);
+  const scn_entity **used = NULL;
 
   /* 1. the scene: a file, or built from --pack/--entity */
   const char *scene_path = j->scene_path;
@@ -550,7 +553,7 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
     goto done;
   }
   scn_pack_options po = {.test_flip_mirror = scene.render.test_flip_mirror};
-  pack = scn_pack_open_ex(packs, n_packs, &po, d);
+  pack = scn_pack_open_ex(packs, n_packs, &po, &pack_diags);
   if (!pack) {
     rc = MR_EXIT_INPUT;
     goto done;
@@ -558,15 +561,21 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   inst = calloc((size_t)n_ents, sizeof *inst);
   af = calloc((size_t)n_ents, sizeof *af);
   afp = calloc((size_t)n_ents, sizeof *afp);
-  if (!inst || !af || !afp) goto oom;
+  used = calloc((size_t)n_ents, sizeof *used);
+  if (!inst || !af || !afp || !used) goto oom;
   float fps = scene.render.fps > 0 ? scene.render.fps : 20.0f;
   for (int i = 0; i < n_ents; i++) {
-    const scn_entity *E = scn_pack_entity(pack, ents[i].identifier);
-    if (!E) {
+    used[i] = scn_pack_entity(pack, ents[i].identifier);
+    if (!used[i]) { /* every pack diagnostic is shown (done:): the reason may be anywhere */
       mr_error(d, RJ_E_CLI, NULL, "no client entity '%s' in the pack stack", ents[i].identifier ? ents[i].identifier : "");
       rc = MR_EXIT_INPUT;
       goto done;
     }
+  }
+  /* the rest of the pack's problems are one note: --strict judges what this render uses */
+  cli_take_pack_diags(ctx, &pack_diags, pack, used, n_ents);
+  for (int i = 0; i < n_ents; i++) {
+    const scn_entity *E = used[i];
     scn_pack_load_textures(pack, E, d);
     anim_options ao = {&ents[i], fps};
     inst[i] = anim_instance_create(pack, E, &ao, d);
@@ -659,6 +668,10 @@ oom:
   mr_error(d, RJ_E_CLI, NULL, "out of memory");
   rc = MR_EXIT_INTERNAL;
 done:
+  if (pack_diags.count || pack_diags.n_warnings || pack_diags.n_errors || pack_diags.n_notes)
+    cli_take_pack_diags(ctx, &pack_diags, NULL, NULL, 0);
+  mr_diags_fini(&pack_diags);
+  free(used);
   if (inst)
     for (int i = 0; i < n_ents; i++) anim_instance_destroy(inst[i]);
   free(inst);

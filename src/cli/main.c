@@ -102,6 +102,10 @@ int cli_report(cli_ctx *ctx) {
     if (g->level == MR_NOTE && !ctx->verbose) continue;
     print_diag(ctx, g);
   }
+  /* the count of what was left out of the pack's problems: shown last, also without --verbose */
+  for (int i = 0; i < ctx->diags.count && !ctx->quiet; i++)
+    if (ctx->diags.items[i].code == CLI_N_UNUSED_PACK_DIAGS && ctx->diags.items[i].level == MR_NOTE && !ctx->verbose)
+      print_diag(ctx, &ctx->diags.items[i]);
   if (ctx->diags.dropped) fprintf(stderr, "mobrender: %d more diagnostics not shown\n", ctx->diags.dropped);
   /* keep the counts for the summary; drop the records */
   int nn = ctx->diags.n_notes, nw = ctx->diags.n_warnings, ne = ctx->diags.n_errors;

@@ -251,6 +251,7 @@ static const mol_program **read_statements(scn_load *L, const cJSON *v, int *n, 
 static bool read_animation(scn_load *L, const cJSON *aj, scn_animation *a) {
   a->identifier = mr_arena_strdup(L->arena, aj->string);
   a->file = L->rel;
+  a->source = L->display;
   char path[512];
   snprintf(path, sizeof path, "animations.%s", aj->string);
   a->json_path = mr_arena_strdup(L->arena, path);
@@ -497,6 +498,10 @@ static void read_state(scn_load *L, const cJSON *sj, const cJSON *states, scn_st
 static bool read_controller(scn_load *L, const cJSON *cj, scn_controller *c) {
   c->identifier = mr_arena_strdup(L->arena, cj->string);
   c->file = L->rel;
+  c->source = L->display;
+  char path[512];
+  scn_json_path(L->doc, cj, path, sizeof path);
+  c->json_path = mr_arena_strdup(L->arena, path);
   if (!cJSON_IsObject(cj)) {
     SCN_DIAG(L, MR_ERROR, SCN_E_TYPE, cj, "expected a controller object, found %s", scn_json_type_name(cj));
     return false;

@@ -55,6 +55,7 @@ typedef enum scn_loop { SCN_LOOP_ONCE = 0, SCN_LOOP_REPEAT, SCN_LOOP_HOLD } scn_
 typedef struct scn_animation {
   const char *identifier;           /* "animation.pig.walk" (as written) */
   const char *file;                 /* pack-relative path */
+  const char *source;               /* the file as diagnostics name it (pack folder/path) */
   const char *json_path;            /* animations.<id> */
   scn_loop loop;
   float length;                     /* animation_length, else the last key time (0 if none) */
@@ -115,6 +116,8 @@ typedef struct scn_state {
 typedef struct scn_controller {
   const char *identifier;  /* "controller.animation.sheep.move" */
   const char *file;
+  const char *source;      /* the file as diagnostics name it (pack folder/path) */
+  const char *json_path;   /* animation_controllers.<id> */
   scn_state *states;
   int n_states;
   int initial_state;       /* index; initial_state, else "default", else 0 */

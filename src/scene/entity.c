@@ -147,6 +147,7 @@ scn_entity_draft *scn_entity_read(scn_load *L, const cJSON *root, bool attachabl
   scn_entity *e = &d->e;
   e->identifier = mr_arena_strdup(L->arena, id);
   e->file = L->rel;
+  e->source = L->display;
   e->is_attachable = attachable;
   d->where = scn_where_of(L, idj);
   d->pack = L->pack;

@@ -47,7 +47,8 @@ typedef struct scn_rc_ref {
 
 typedef struct scn_entity {
   const char *identifier;        /* "minecraft:pig" */
-  const char *file;
+  const char *file;              /* pack-relative path */
+  const char *source;            /* the file as diagnostics name it (pack folder/path) */
   int min_engine_version[3];
   scn_named_material *materials;
   int n_materials;

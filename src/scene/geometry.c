@@ -638,6 +638,9 @@ static geo_model *build_model(geo_set *s, gd_geo *g) {
   if (!m) return NULL;
   m->identifier = g->identifier;
   m->file = g->file;
+  m->source = g->where.file;
+  m->json_path = g->where.path;
+  m->parent = g->parent_id;
   m->format_version = g->format_version;
   if (!g->has_tw || !g->has_th) {
     /* BB assumes 16×16 for modern files, but vanilla's undeclared modern geometries

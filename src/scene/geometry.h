@@ -68,6 +68,9 @@ typedef struct geo_bone {
 typedef struct geo_model {
   const char *identifier;  /* "geometry.pig.v1.8" */
   const char *file;        /* pack-relative file it came from (the child's, for inherited ones) */
+  const char *source;      /* that file as diagnostics name it (pack folder/path) */
+  const char *json_path;   /* where in it: minecraft:geometry[i], or the legacy key */
+  const char *parent;      /* identifier of the geometry it inherits from, or NULL */
   const char *format_version;
   float texture_width, texture_height; /* declared UV space (§3.1) */
   float visible_bounds_width, visible_bounds_height, visible_bounds_offset[3];

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 #include "pack.h"
@@ -500,6 +501,73 @@ const scn_render_controller *scn_pack_render_controller_at(const scn_pack *p, in
 }
 int scn_pack_dir_count(const scn_pack *p) { return p ? p->n_roots : 0; }
 const char *scn_pack_dir(const scn_pack *p, int i) { return p && i >= 0 && i < p->n_roots ? p->names[i] : NULL; }
+
+/* ---- which diagnostics concern an entity ---------------------------------------------------- */
+
+/* path is prefix itself or inside it (followed by '.' or '['); ci: ASCII case-insensitive */
+static bool path_within(const char *path, const char *prefix, bool ci) {
+  size_t n = strlen(prefix);
+  if (ci ? strncasecmp(path, prefix, n) != 0 : strncmp(path, prefix, n) != 0) return false;
+  return path[n] == 0 || path[n] == '.' || path[n] == '[';
+}
+
+/* The top-level key of a definition file that holds its objects: inside it, a diagnostic
+ * belongs to one object; outside it, to the file as a whole. */
+static bool in_container(const char *path, kind k) {
+  switch (k) {
+  case K_MODELS: return path_within(path, "minecraft:geometry", true) || strncasecmp(path, "geometry.", 9) == 0;
+  case K_ANIMS: return path_within(path, "animations", true);
+  case K_CTRLS: return path_within(path, "animation_controllers", true);
+  case K_RCS: return path_within(path, "render_controllers", true);
+  default: return false;
+  }
+}
+
+static bool in_object(const mr_diag *d, const char *source, const char *json_path, kind k) {
+  if (!source || strcmp(d->file, source) != 0) return false;
+  if (!d->json_path || !json_path) return true;
+  return path_within(d->json_path, json_path, false) || !in_container(d->json_path, k);
+}
+
+static bool concerns_entity(const scn_pack *p, const scn_entity *e, const mr_diag *d) {
+  if (e->source && strcmp(d->file, e->source) == 0) return true;
+  for (int i = 0; i < e->n_geometries; i++) {
+    const geo_model *m = e->geometries[i].model;
+    for (int depth = 0; m && depth < 64; depth++) { /* the inheritance chain (cycles are refused at load) */
+      if (in_object(d, m->source, m->json_path, K_MODELS)) return true;
+      m = m->parent ? geo_set_find(p->geos, m->parent) : NULL;
+    }
+  }
+  for (int i = 0; i < e->n_anims; i++) {
+    const scn_anim_ref *r = &e->anims[i];
+    if (r->anim && in_object(d, r->anim->source, r->anim->json_path, K_ANIMS)) return true;
+    if (r->controller && in_object(d, r->controller->source, r->controller->json_path, K_CTRLS)) return true;
+  }
+  for (int i = 0; i < e->n_render_controllers; i++) {
+    const scn_render_controller *rc = e->render_controllers[i].rc;
+    if (rc && in_object(d, rc->source, rc->json_path, K_RCS)) return true;
+  }
+  return false;
+}
+
+bool scn_pack_diag_concerns(const scn_pack *p, const scn_entity *const *ents, int n_ents, const mr_diag *d) {
+  if (!p || !d->file) return true;
+  /* only files of the definition folders belong to objects; the manifest and the pack folders
+   * themselves concern every entity */
+  bool definition = false;
+  for (int i = 0; i < p->n_roots && !definition; i++) {
+    size_t n = strlen(p->names[i]);
+    if (strncmp(d->file, p->names[i], n) != 0 || d->file[n] != '/') continue;
+    for (int k = 0; k < K_KINDS && !definition; k++) {
+      size_t kl = strlen(kind_dir[k]);
+      definition = strncmp(d->file + n + 1, kind_dir[k], kl) == 0 && d->file[n + 1 + kl] == '/';
+    }
+  }
+  if (!definition) return true;
+  for (int i = 0; i < n_ents; i++)
+    if (ents[i] && concerns_entity(p, ents[i], d)) return true;
+  return false;
+}
 
 /* ---- texture pixels and texture sets -------------------------------------------------------- */
 

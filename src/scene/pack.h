@@ -64,6 +64,16 @@ const char *scn_pack_dir(const scn_pack *p, int i);
  * Returns the number of placeholders. Not thread-safe with itself; call before rendering. */
 int scn_pack_load_textures(scn_pack *p, const scn_entity *e, mr_diags *diags);
 
+/* Whether diagnostic d, pushed by scn_pack_open, concerns what these entities use: it is in
+ * one of their client entity files, or in the JSON object of a geometry (or one it inherits
+ * from), animation, animation controller or render controller they refer to, or at the top
+ * level of such an object's file (format_version, a misspelt root key), or in no definition
+ * file at all (manifest, pack folders, diagnostics without a file). A front end rendering a
+ * few entities keeps these and summarises the rest of the pack (`mobrender info` lists all).
+ * Objects are matched by JSON path prefix, so a geometry named like a member path of another
+ * one in the same file ("geometry.a" and "geometry.a.b") counts for both. */
+bool scn_pack_diag_concerns(const scn_pack *p, const scn_entity *const *ents, int n_ents, const mr_diag *d);
+
 /* Diagnostic codes of this module (3xxx) are listed in docs/diagnostics.md (declared in
  * json.h and scene_internal.h). Entities are enumerated sorted by identifier; client
  * entities and attachables share the list (scn_entity.is_attachable tells them apart). */

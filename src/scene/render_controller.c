@@ -227,6 +227,10 @@ static void read_pair(scn_load *L, const cJSON *v, scn_expr out[2], float def) {
 static bool read_rc(scn_load *L, const cJSON *rj, scn_render_controller *rc) {
   rc->identifier = mr_arena_strdup(L->arena, rj->string);
   rc->file = L->rel;
+  rc->source = L->display;
+  char path[512];
+  scn_json_path(L->doc, rj, path, sizeof path);
+  rc->json_path = mr_arena_strdup(L->arena, path);
   rc->light_color_multiplier.value = 1;
   rc->uv_scale[0].value = rc->uv_scale[1].value = 1;
   if (!cJSON_IsObject(rj)) {

@@ -23,6 +23,8 @@ typedef struct scn_rgba_expr {
 typedef struct scn_render_controller {
   const char *identifier;    /* "controller.render.pig" */
   const char *file;
+  const char *source;        /* the file as diagnostics name it (pack folder/path) */
+  const char *json_path;     /* render_controllers.<id> */
   mol_array *arrays;         /* textures, materials and geometries arrays, nested arrays flattened */
   int n_arrays;
   const mol_program *geometry;     /* yields "geometry.<short>" */

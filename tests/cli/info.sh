@@ -43,7 +43,7 @@ run "$bin" info --pack "$fx/base" --pack "$fx/addon" --entity test:thing
 expect "stack" 0 'file: entity/thing.future.json' 'default: textures/thing -> .*/addon/textures/thing.png'
 run "$bin" info --pack "$fx/base" --entity test:legacy
 expect "textures" 3 'escape: \.\./addon/textures/thing -> MISSING \(placeholder\)' \
-       'huge.png: error: image is 100000x100000.*\[E3402\]' 'trunc.png: warning: image cannot be decoded'
+       'huge.png: error: image is 100000x100000.*\[E3402\]' 'trunc.png: warning: image is truncated: its 64x64 PNG header needs at least 624 bytes, the file has 318'
 run "$bin" info --pack "$fx/inherit"
 expect "inheritance" 0 'geometry.woolly  \(models/base.json, 3 bones, 5 cubes\)'
 vanilla="$shared/vanilla/resource_pack"

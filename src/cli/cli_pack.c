@@ -1,0 +1,51 @@
+/* cli_pack.c — what a command that renders or poses a few entities reports of the pack stack:
+ * the diagnostics that concern those entities, and one note counting the rest (`info` lists
+ * them all). The scene module decides what concerns an entity; printing is main.c's. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+/* Pushes a copy of g into d: through mr_diag_push, so d's strict promotes a warning. */
+static void repush(mr_diags *d, const mr_diag *g) {
+  mr_loc loc = {g->file, g->line, g->col, g->json_path, g->source_line};
+  mr_diag_push(d, g->level, g->code, &loc, "%s", g->message ? g->message : "");
+}
+
+void cli_take_pack_diags(cli_ctx *ctx, mr_diags *pd, const scn_pack *pack, const scn_entity *const *ents, int n_ents) {
+  mr_diags *d = &ctx->diags;
+  int unused[3] = {0, 0, 0}; /* per level */
+  int stored[3] = {0, 0, 0};
+  for (int i = 0; i < pd->count; i++) {
+    const mr_diag *g = &pd->items[i];
+    stored[g->level]++;
+    if (!pack || n_ents <= 0 || scn_pack_diag_concerns(pack, ents, n_ents, g)) repush(d, g);
+    else unused[g->level]++;
+  }
+  /* records the sink could not keep (more than MR_DIAG_KEEP) cannot be placed: count them as
+   * concerning, so --strict still fails on them */
+  int lost_w = pd->n_warnings - stored[MR_WARNING], lost_e = pd->n_errors - stored[MR_ERROR];
+  int lost_n = pd->n_notes - stored[MR_NOTE];
+  if (lost_w > 0) *(d->strict ? &d->n_errors : &d->n_warnings) += lost_w;
+  if (lost_e > 0) d->n_errors += lost_e;
+  if (lost_n > 0) d->n_notes += lost_n;
+  d->dropped += pd->dropped;
+  mr_diags_clear(pd);
+
+  int nw = unused[MR_WARNING], ne = unused[MR_ERROR];
+  if (nw + ne == 0) return;
+  char who[200] = "";
+  size_t len = 0;
+  for (int i = 0; i < n_ents && i < 3 && len < sizeof who; i++)
+    len += (size_t)snprintf(who + len, sizeof who - len, "%s%s", i ? ", " : "", ents[i]->identifier);
+  if (n_ents > 3 && len < sizeof who) snprintf(who + len, sizeof who - len, " and %d more", n_ents - 3);
+  char what[96];
+  if (nw && ne)
+    snprintf(what, sizeof what, "%d warning%s and %d error%s", nw, nw == 1 ? "" : "s", ne, ne == 1 ? "" : "s");
+  else if (nw)
+    snprintf(what, sizeof what, "%d warning%s", nw, nw == 1 ? "" : "s");
+  else
+    snprintf(what, sizeof what, "%d error%s", ne, ne == 1 ? "" : "s");
+  mr_diag_push(d, MR_NOTE, CLI_N_UNUSED_PACK_DIAGS, NULL,
+               "%s in pack files not used by %s; `mobrender info` lists them", what, who);
+}
