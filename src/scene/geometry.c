@@ -632,6 +632,22 @@ static void expand_box_uv(geo_cube *c, bool flip) {
   }
 }
 
+/* Vanilla geometry.cat (cat.geo.json) and geometry.ocelot.v1.8 (ocelot.geo.json) model the body as
+ * an upright box (size [4,16,6] about pivot [0,7,1]) that nothing in the pack turns, while the
+ * head, legs and tail sit where a horizontal body would be; the game turns it in code (Java's
+ * OcelotModel: body xRot = pi/2). geometry.ocelot (ocelot_v1.0.geo.json) writes the same turn as
+ * bind_pose_rotation [90, 0, 0] and ends up with the same box (y 4..10, z -7..9); sitting
+ * (body -45) then gives Java's 45 degrees. So the body of exactly these two geometries, when it
+ * has no rotation or bind pose of its own and its first cube stands taller than long, gets
+ * bind_pose_rotation [90, 0, 0] (its cubes only, like any bind pose): a note, not a warning. */
+static bool upright_body_quirk(const gd_geo *g, const gd_bone *b) {
+  if (!scn_json_key_eq(g->identifier, "geometry.cat") && !scn_json_key_eq(g->identifier, "geometry.ocelot.v1.8"))
+    return false;
+  if (!scn_json_key_eq(b->name, "body") || b->has_bind_pose || b->n_cubes < 1) return false;
+  if (b->rotation[0] != 0 || b->rotation[1] != 0 || b->rotation[2] != 0) return false;
+  return b->cubes[0].c.size[1] > b->cubes[0].c.size[2];
+}
+
 static geo_model *build_model(geo_set *s, gd_geo *g) {
   mr_arena *a = s->arena;
   geo_model *m = MR_ARENA_NEW(a, geo_model, 1);
@@ -730,6 +746,14 @@ static geo_model *build_model(geo_set *s, gd_geo *g) {
     memcpy(b->rotation, db->rotation, sizeof b->rotation);
     b->has_bind_pose = db->has_bind_pose;
     memcpy(b->bind_pose_rotation, db->bind_pose, sizeof b->bind_pose_rotation);
+    if (upright_body_quirk(g, db)) {
+      b->has_bind_pose = true;
+      b->bind_pose_rotation[0] = 90, b->bind_pose_rotation[1] = 0, b->bind_pose_rotation[2] = 0;
+      scn_diag_where(s->diags, MR_NOTE, SCN_N_UPRIGHT_BODY, &db->where,
+                     "geometry \"%s\": the upright body box is turned 90 degrees about x (bind_pose_rotation "
+                     "[90, 0, 0]), as the game does for this vanilla model",
+                     g->identifier);
+    }
     /* raw as written: a rotation equal to bind_pose_rotation is applied once (§3.3) by anim */
     b->never_render = db->never_render;
     b->mirror = db->mirror;

@@ -239,6 +239,49 @@ static void test_bind_pose(void) {
   CHECK_NEAR(uv[0][1] * 32, 0, 1e-5); /* (a,b)=(0,0) of up is (x0, z1): v = V */
 }
 
+/* Vanilla cat.geo.json / ocelot.geo.json (v1.8): the upright body box gets bind_pose [90,0,0] —
+ * the same box ocelot_v1.0.geo.json gets from its own bind pose — and nothing else does. */
+static void test_upright_body_quirk(void) {
+  static const char *const fmt =
+      "{\"format_version\": \"1.8.0\", \"%s\": {\"texturewidth\": 64, \"textureheight\": 32, \"bones\": ["
+      "{\"name\": \"body\", \"pivot\": [0, 7, 1], \"cubes\": [{\"origin\": [-2, -1, -2], \"size\": [4, %d, %d], "
+      "\"uv\": [20, 0]}]}]}}";
+  static const struct {
+    const char *id;
+    int sy, sz;
+    bool turned;
+  } cases[] = {{"geometry.cat", 16, 6, true}, {"geometry.ocelot.v1.8", 16, 6, true},
+               {"geometry.cat", 6, 16, false}, /* already horizontal (an add-on's own cat) */
+               {"geometry.dog", 16, 6, false}};
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char text[512];
+    snprintf(text, sizeof text, fmt, cases[i].id, cases[i].sy, cases[i].sz);
+    mr_diags_clear(&diags);
+    const geo_model *m = one_model(text);
+    CHECK(m != NULL);
+    if (!m) continue;
+    const geo_bone *b = &m->bones[0];
+    CHECK_MSG(b->has_bind_pose == cases[i].turned, "%s %dx%d: bind pose %d", cases[i].id, cases[i].sy, cases[i].sz,
+              (int)b->has_bind_pose);
+    CHECK_INT(diags.n_notes, cases[i].turned ? 1 : 0);
+    CHECK_INT(diags.n_warnings, 0);
+    if (!cases[i].turned) continue;
+    CHECK(b->bind_pose_rotation[0] == 90 && b->bind_pose_rotation[1] == 0 && b->bind_pose_rotation[2] == 0);
+    CHECK(b->rotation[0] == 0); /* the bone frame is not turned: animations start from 0 */
+    if (diags.count) CHECK_INT(diags.items[0].code, SCN_N_UPRIGHT_BODY);
+    /* the top (y 15, pivot 7) turns to the front: up face centre (0,15,1) → (0,7,−7), where the
+     * head's back (z −7) is; ocelot_v1.0's body (pivot [0,12,−10], box y −7..9, z −18..−12)
+     * turns to the same box y 4..10, z −7..9 */
+    float pos[4][3], uv[4][2], n[3];
+    geo_cube_face_b(m, b, &m->cubes[0], GEO_UP, pos, uv, n);
+    float cy = 0, cz = 0;
+    for (int k = 0; k < 4; k++) cy += pos[k][1] / 4, cz += pos[k][2] / 4;
+    CHECK_NEAR(cy, 7, 1e-5);
+    CHECK_NEAR(cz, -7, 1e-5);
+  }
+  mr_diags_clear(&diags);
+}
+
 /* B-space bone matrix F = F_parent · T(P) · R(θ) · T(−P) with cglm, from the loaded bones. */
 static void bone_matrix(const geo_model *m, int i, mat4 out) {
   mat4 parent;
@@ -420,6 +463,7 @@ int main(void) {
   test_per_face();
   test_rotated_cube();
   test_bind_pose();
+  test_upright_body_quirk();
   test_bone_chain();
   test_inheritance();
   test_malformed();
