@@ -566,7 +566,8 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   float fps = scene.render.fps > 0 ? scene.render.fps : 20.0f;
   for (int i = 0; i < n_ents; i++) {
     used[i] = scn_pack_entity(pack, ents[i].identifier);
-    if (!used[i]) { /* every pack diagnostic is shown (done:): the reason may be anywhere */
+    if (!used[i]) { /* every pack diagnostic is shown: the reason may be anywhere */
+      cli_take_pack_diags(ctx, &pack_diags, NULL, NULL, 0);
       mr_error(d, RJ_E_CLI, NULL, "no client entity '%s' in the pack stack", ents[i].identifier ? ents[i].identifier : "");
       rc = MR_EXIT_INPUT;
       goto done;

@@ -59,6 +59,8 @@ expect "clean --quiet" 0 '!note|warning'
 # a missing entity: every diagnostic is shown, no note (the reason may be anywhere)
 run "$bin" pose --pack "$fx" --entity test:nobody
 expect "missing entity" 3 "no client entity 'test:nobody'" 'unknown key "yyy"' 'E1001' '!E7001'
+run "$bin" turntable --pack "$fx" --entity test:nobody --frames 1 --size 16x16 -o "$tmp/n.####.png"
+expect "missing entity (turntable)" 3 "no client entity 'test:nobody'" 'unknown key "yyy"' '^9 warnings, 2 errors$' '!E7001'
 # info lists everything
 run "$bin" info --pack "$fx" --brief
 expect "info" 3 '^9 warnings, 1 error$' 'unknown key "wibble"' 'geometry\.missing' '!E7001'
