@@ -94,6 +94,8 @@ typedef struct rt_film {
   float *albedo, *normal;    /* 3 per pixel or NULL */
   float *depth;              /* 1 per pixel or NULL */
   float *id;                 /* 2 per pixel (object, bone) or NULL */
+  bool zeroed;               /* every value is 0 (fresh from rt_film_init): empty pixels need no
+                              * writes, so their never-touched pages cost nothing */
 } rt_film;
 
 bool rt_film_init(rt_film *f, int width, int height, unsigned aovs);

@@ -17,11 +17,11 @@
 #define RT_PI 3.14159265358979323846f
 #define RT_INV_PI 0.31830988618379067154f
 
-/* fmaxf/fminf with the same results, NaN and signed-zero cases included (glibc on x86-64:
- * a NaN operand yields the other one; otherwise maxss/minss, which return b on ties), but
- * inlined: without -ffast-math GCC calls libm for each, and these sit on hot paths. */
-static inline float rt_maxf(float a, float b) { return a != a ? b : b != b ? a : a > b ? a : b; }
-static inline float rt_minf(float a, float b) { return a != a ? b : b != b ? a : a < b ? a : b; }
+/* fmaxf/fminf semantics (a NaN operand yields the other one), inlined: without -ffast-math
+ * GCC calls libm for each, and these sit on hot paths. The NaN test is a branch that is
+ * always predicted; the comparison itself compiles to maxss/minss, not a branch. */
+static inline float rt_maxf(float a, float b) { return b != b ? a : a > b ? a : b; }
+static inline float rt_minf(float a, float b) { return b != b ? a : a < b ? a : b; }
 
 /* ---- vectors (tiny, inline; cglm is used for matrices) ---- */
 typedef struct v3 { float x, y, z; } v3;
@@ -49,8 +49,42 @@ static inline void v3_basis(v3 n, v3 *t, v3 *b) {
 }
 
 /* ---- sampler: Owen-scrambled Sobol (0,2)-sequence per dimension pair (Burley 2020) ---- */
-uint32_t rt_hash(uint32_t x);
-uint32_t rt_hash_combine(uint32_t seed, uint32_t v);
+/* lowbias32 (Chris Wellons): a good 32-bit integer hash */
+static inline uint32_t rt_hash(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+static inline uint32_t rt_hash_combine(uint32_t seed, uint32_t v) {
+  return seed ^ (rt_hash(v) + 0x9e3779b9U + (seed << 6) + (seed >> 2));
+}
+static inline uint32_t rt_reverse_bits(uint32_t x) {
+  x = __builtin_bswap32(x);
+  x = ((x >> 4) & 0x0F0F0F0FU) | ((x & 0x0F0F0F0FU) << 4);
+  x = ((x >> 2) & 0x33333333U) | ((x & 0x33333333U) << 2);
+  return ((x >> 1) & 0x55555555U) | ((x & 0x55555555U) << 1);
+}
+/* Laine–Karras style hash: a nested uniform (Owen) scramble of bit-reversed values. */
+static inline uint32_t rt_laine_karras(uint32_t x, uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cU;
+  x ^= x * 0xb82f1e52U;
+  x ^= x * 0xc7afe638U;
+  x ^= x * 0x8d22f6e6U;
+  return x;
+}
+/* Sobol dimension 1 (polynomial x+1: v_k = v_{k-1} ^ (v_{k-1} >> 1)), bit-reversed, so the
+ * scramble needs one reversal less: rev(sobol1(i)) = XOR of rev(v_k) over set bits
+ * (rt_sobol_table.h, defined in rt_sampler.c). */
+extern const uint32_t rt_sobol1_rev_table[4][256];
+static inline uint32_t rt_sobol_dim1_rev(uint32_t i) {
+  return rt_sobol1_rev_table[0][i & 255] ^ rt_sobol1_rev_table[1][(i >> 8) & 255] ^
+         rt_sobol1_rev_table[2][(i >> 16) & 255] ^ rt_sobol1_rev_table[3][i >> 24];
+}
+
 /* The scramble seeds of a dimension depend on (seed, frame, pixel, dimension) only, not on
  * the sample index: a pixel computes them once for all its samples (filled lazily, in
  * dimension order, the first time a sample reaches a dimension). Values are the same as
@@ -72,7 +106,32 @@ void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, u
 /* The same sequence as rt_sampler_start, through a pixel's cache (rt_sampler_pixel once per pixel). */
 void rt_sampler_pixel(rt_pixel_dims *p, uint32_t seed, int frame, int px, int py);
 void rt_sampler_begin(rt_sampler *s, rt_pixel_dims *p, uint32_t index);
-void rt_sampler_2d(rt_sampler *s, float out[2]);
+/* The three scramble seeds of dimension pair `dim` (index shuffle, x, y). */
+void rt_dim_seeds(uint32_t pixel_seed, uint32_t dim, uint32_t out[3]);
+/* The next 2D point of the sample: Owen-scrambled Sobol dimensions (0, 1) of the sample's
+ * index shuffled per dimension pair, so pairs are decorrelated (Burley 2020). */
+static inline void rt_sampler_2d(rt_sampler *s, float out[2]) {
+  uint32_t d = s->dim++, local[3];
+  const uint32_t *sd = local;
+  rt_pixel_dims *c = s->cache;
+  if (c && d < RT_DIM_CACHE) {
+    if (d >= c->n) { /* dimensions are reached in order: d == c->n here */
+      rt_dim_seeds(s->pixel_seed, d, c->seeds[d]);
+      c->n = d + 1;
+    }
+    sd = c->seeds[d];
+  } else {
+    rt_dim_seeds(s->pixel_seed, d, local);
+  }
+  /* shuffled index i = NUS(index); x = NUS(rev(i)) = rev(LK(i)); y = NUS(sobol1(i)) =
+   * rev(LK(rev(sobol1(i)))) — same values as the textbook form, fewer reversals */
+  uint32_t i = rt_reverse_bits(rt_laine_karras(s->rev_index, sd[0]));
+  uint32_t x = rt_reverse_bits(rt_laine_karras(i, sd[1]));
+  uint32_t y = rt_reverse_bits(rt_laine_karras(rt_sobol_dim1_rev(i), sd[2]));
+  /* 24 bits so the float is exactly representable and < 1 */
+  out[0] = (float)(x >> 8) * (1.0f / 16777216.0f);
+  out[1] = (float)(y >> 8) * (1.0f / 16777216.0f);
+}
 float rt_sampler_1d(rt_sampler *s);
 
 /* ---- posed geometry ---- */
@@ -92,18 +151,23 @@ typedef struct rt_quad {
   uint8_t flags;
 } rt_quad;
 
-/* One entity: its own Embree scene (instanced into the top scene) with two geometries
- * sharing the vertex and index buffers: quads [0, n_plain) need no filter, the rest do. */
+/* One entity: two Embree quad geometries sharing the vertex and index buffers (quads
+ * [0, n_plain) need no filter, the rest do). Slot 0 puts them straight into the top scene
+ * (a single mob pays no instance traversal); every other slot has its own scene, instanced
+ * into the top scene, so a crowd's rebuild cost stays per entity. */
 typedef struct rt_slot {
-  RTCScene scene;
-  RTCGeometry geom[2];       /* plain, filtered (NULL when empty) */
-  unsigned geom_id[2];
-  RTCGeometry instance;
+  RTCScene scene;            /* instanced slots: the entity's scene; slot 0: NULL */
+  RTCGeometry geom[2];       /* plain, filtered */
+  unsigned geom_id[2];       /* in `scene`, or in the top scene for slot 0 */
+  RTCGeometry instance;      /* NULL for slot 0 */
   unsigned inst_id;
   float (*verts)[4];         /* 4 per quad, world blocks */
-  uint32_t (*tris)[3];       /* 2 per quad */
+  uint32_t (*idx)[4];        /* 1 per quad: 4q .. 4q+3 */
   rt_quad *quads;
   int cap;                   /* capacity in quads (grow-only: no malloc per cube or frame) */
+  rt_quad *fquads;           /* scratch while building: the filtered quads, moved behind the plain ones */
+  float (*fverts)[4];
+  int fcap;
   int n_quads, n_plain;
   int built_quads, built_plain; /* topology of the last commit, for refit */
   const anim_frame *frame;
@@ -121,6 +185,7 @@ typedef struct rt_env {
   int *guide_cols;           /* h·w: the same per row (cut-point method: O(1) expected lookups) */
   float total;               /* integral weight (for pdf) */
   float rot_deg;
+  float rot_c, rot_s;        /* cos, sin of this frame's rotation (rot_deg + the camera's light rotation) */
 } rt_env;
 
 typedef struct rt_light {
@@ -153,8 +218,8 @@ struct rt_renderer {
   int n_lights;
   rt_slot *slots;
   int n_slots, cap_slots, n_active;
-  int *inst_map;             /* top-scene geometry id → slot index (−1 = not an entity) */
-  int inst_map_n;
+  int *top_map;              /* top-scene geometry id → slot·4 + (0 instance, 1 plain, 2 filtered), or −1 */
+  int top_map_n;
   int frame;
   float bmin[3], bmax[3];
   bool has_bounds;
@@ -169,17 +234,22 @@ bool rt_mesh_build(rt_slot *s, const anim_frame *f);
 /* rt_light.c */
 bool rt_lights_create(rt_renderer *r, const scn_light *lights, int n, mr_diags *diags);
 void rt_lights_destroy(rt_renderer *r);
-v3 rt_env_eval(const rt_env *e, v3 dir, float rot_deg);
-float rt_env_pdf(const rt_env *e, v3 dir, float rot_deg);
+/* Sets the frame's rotation: the map turned by its own rot_deg plus the camera's light
+ * rotation (turntables); the functions below use it. */
+void rt_env_set_rotation(rt_env *e, float light_rot_deg);
+v3 rt_env_eval(const rt_env *e, v3 dir);
+float rt_env_pdf(const rt_env *e, v3 dir);
 /* rt_env_eval and (pdf != NULL) rt_env_pdf of the same direction, its lat-long position found once. */
-v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float rot_deg, float *pdf);
-v3 rt_env_sample(const rt_env *e, const float u[2], float rot_deg, v3 *dir, float *pdf);
+v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float *pdf);
+v3 rt_env_sample(const rt_env *e, const float u[2], v3 *dir, float *pdf);
 /* rt_shade.c: texel fetch of a layer's texture slot (nearest), RGBA linear straight. */
 void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
               float out[4]);
 /* Alpha of slot 0 at a hit (for the filter). */
-float rt_quad_alpha(const rt_slot *s, const rt_quad *q, float bu, float bv, int tri);
-void rt_quad_uv(const rt_quad *q, int tri, float bu, float bv, float uv[2]);
+float rt_quad_alpha(const rt_slot *s, const rt_quad *q, float bu, float bv);
+/* Texture coordinates at Embree's quad parameters (u, v): p = v0 + u·(v1 − v0) + v·(v3 − v0)
+ * on both of the quad's triangles for a parallelogram (every posed cube face). */
+void rt_quad_uv(const rt_quad *q, float bu, float bv, float uv[2]);
 /* rt_render.c */
 void rt_render_threads(rt_renderer *r, void *(*fn)(void *), void *job);
 /* rt_camera.c: a camera ray through film position (sx, sy) in pixels. */

@@ -7,6 +7,7 @@
 #include <strings.h>
 
 #include "img.h"
+#include "rt_fastmath.h"
 #include "rt_internal.h"
 
 static float lum(const float *c) { return 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]; }
@@ -84,57 +85,60 @@ static int cdf_find(const float *cdf, const int *guide, int n, float u) {
   return i;
 }
 
-static void env_dir_uv(v3 d, float rot, float *u, float *v) {
-  d = rt_rot_y(d, -rot);
-  float th = acosf(rt_minf(rt_maxf(d.y, -1.0f), 1.0f));
-  float phi = atan2f(d.x, -d.z);
+/* The direction's lat-long position in the unrotated map, through the frame's rotation. */
+static void env_dir_uv(const rt_env *e, v3 d, float *u, float *v) {
+  float x = e->rot_c * d.x - e->rot_s * d.z, z = e->rot_s * d.x + e->rot_c * d.z; /* rt_rot_y(d, −rot) */
+  float phi = rt_atan2(x, -z);
   if (phi < 0) phi += 2.0f * RT_PI;
-  *u = phi / (2.0f * RT_PI);
-  *v = th / RT_PI;
+  *u = phi * (0.5f * RT_INV_PI);
+  *v = rt_acos(d.y) * RT_INV_PI;
 }
 
-v3 rt_env_eval(const rt_env *e, v3 dir, float rot) {
-  float u, v;
-  env_dir_uv(dir, rot + e->rot_deg, &u, &v);
-  int x = (int)(u * e->w), y = (int)(v * e->h);
-  x = x < 0 ? 0 : x >= e->w ? e->w - 1 : x;
-  y = y < 0 ? 0 : y >= e->h ? e->h - 1 : y;
-  const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
-  return v3_make(c[0], c[1], c[2]);
+void rt_env_set_rotation(rt_env *e, float rot_deg) {
+  float a = (rot_deg + e->rot_deg) * (RT_PI / 180.0f);
+  e->rot_c = cosf(a), e->rot_s = sinf(a);
 }
 
-float rt_env_pdf(const rt_env *e, v3 dir, float rot) {
+static void env_cell(const rt_env *e, v3 dir, int *x, int *y) {
   float u, v;
-  env_dir_uv(dir, rot + e->rot_deg, &u, &v);
-  int x = (int)(u * e->w), y = (int)(v * e->h);
-  x = x < 0 ? 0 : x >= e->w ? e->w - 1 : x;
-  y = y < 0 ? 0 : y >= e->h ? e->h - 1 : y;
+  env_dir_uv(e, dir, &u, &v);
+  float fx = u * (float)e->w, fy = v * (float)e->h;
+  *x = fx >= 0 ? (fx < (float)e->w ? (int)fx : e->w - 1) : 0; /* NaN → 0 */
+  *y = fy >= 0 ? (fy < (float)e->h ? (int)fy : e->h - 1) : 0;
+}
+
+/* The solid-angle pdf of cell (x, y) seen along a direction with cosθ = cy. */
+static float env_cell_pdf(const rt_env *e, int x, int y, float cy) {
   float py = e->cdf_rows[y + 1] - e->cdf_rows[y];
   const float *c = &e->cdf_cols[(size_t)y * (e->w + 1)];
   float px = c[x + 1] - c[x];
-  float st = sinf(RT_PI * v); /* the direction's own sinθ: p(u,v) → solid angle */
+  float st = sqrtf(rt_maxf(0.0f, 1.0f - cy * cy)); /* the direction's own sinθ: p(u,v) → solid angle */
   if (st <= 1e-7f) return 0;
   return py * px * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st);
 }
 
-v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float rot, float *pdf) {
-  float u, v;
-  env_dir_uv(dir, rot + e->rot_deg, &u, &v);
-  int x = (int)(u * e->w), y = (int)(v * e->h);
-  x = x < 0 ? 0 : x >= e->w ? e->w - 1 : x;
-  y = y < 0 ? 0 : y >= e->h ? e->h - 1 : y;
-  if (pdf) {
-    float py = e->cdf_rows[y + 1] - e->cdf_rows[y];
-    const float *c = &e->cdf_cols[(size_t)y * (e->w + 1)];
-    float px = c[x + 1] - c[x];
-    float st = sinf(RT_PI * v);
-    *pdf = st <= 1e-7f ? 0 : py * px * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st);
-  }
+v3 rt_env_eval(const rt_env *e, v3 dir) {
+  int x, y;
+  env_cell(e, dir, &x, &y);
   const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
   return v3_make(c[0], c[1], c[2]);
 }
 
-v3 rt_env_sample(const rt_env *e, const float u[2], float rot, v3 *dir, float *pdf) {
+float rt_env_pdf(const rt_env *e, v3 dir) {
+  int x, y;
+  env_cell(e, dir, &x, &y);
+  return env_cell_pdf(e, x, y, dir.y);
+}
+
+v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float *pdf) {
+  int x, y;
+  env_cell(e, dir, &x, &y);
+  if (pdf) *pdf = env_cell_pdf(e, x, y, dir.y);
+  const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
+  return v3_make(c[0], c[1], c[2]);
+}
+
+v3 rt_env_sample(const rt_env *e, const float u[2], v3 *dir, float *pdf) {
   int y = cdf_find(e->cdf_rows, e->guide_rows, e->h, u[1]);
   float r0 = e->cdf_rows[y], r1 = e->cdf_rows[y + 1];
   float fy = r1 > r0 ? (u[1] - r0) / (r1 - r0) : 0.5f;
@@ -144,11 +148,10 @@ v3 rt_env_sample(const rt_env *e, const float u[2], float rot, v3 *dir, float *p
   fx = rt_minf(rt_maxf(fx, 0), 0.999999f), fy = rt_minf(rt_maxf(fy, 0), 0.999999f);
   float uu = (x + fx) / e->w, vv = (y + fy) / e->h;
   float st, ct, sp, cp;
-  sincosf(RT_PI * vv, &st, &ct);
-  sincosf(2.0f * RT_PI * uu, &sp, &cp);
+  rt_sincos_turn(0.5f * vv, &st, &ct); /* θ = π·vv */
+  rt_sincos_turn(uu, &sp, &cp);        /* φ = 2π·uu */
   v3 d = v3_make(st * sp, ct, -st * cp);
-  float rr = rot + e->rot_deg;
-  *dir = rr != 0 ? rt_rot_y(d, rr) : d;
+  *dir = v3_make(e->rot_c * d.x + e->rot_s * d.z, d.y, -e->rot_s * d.x + e->rot_c * d.z); /* rt_rot_y(d, rot) */
   float p = st > 1e-7f ? (r1 - r0) * (c[x + 1] - c[x]) * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st) : 0;
   *pdf = p;
   const float *px = &e->rgb[((size_t)y * e->w + x) * 3];

@@ -69,28 +69,133 @@ static bool slot_reserve(rt_slot *s, int n) {
   void *v = realloc(s->verts, sizeof(float[4]) * 4 * (size_t)cap);
   if (!v) return false;
   s->verts = v;
-  void *t = realloc(s->tris, sizeof(uint32_t[3]) * 2 * (size_t)cap);
+  void *t = realloc(s->idx, sizeof(uint32_t[4]) * (size_t)cap);
   if (!t) return false;
-  s->tris = t;
+  s->idx = t;
   void *q = realloc(s->quads, sizeof(rt_quad) * (size_t)cap);
   if (!q) return false;
   s->quads = q;
-  /* indices never change for a given quad: (4q,4q+1,4q+2), (4q,4q+2,4q+3) */
-  for (int i = s->cap; i < cap; i++) {
-    uint32_t b = (uint32_t)i * 4;
-    s->tris[2 * i][0] = b, s->tris[2 * i][1] = b + 1, s->tris[2 * i][2] = b + 2;
-    s->tris[2 * i + 1][0] = b, s->tris[2 * i + 1][1] = b + 2, s->tris[2 * i + 1][2] = b + 3;
-  }
+  /* indices never change for a given quad: 4q .. 4q+3 */
+  for (int i = s->cap; i < cap; i++)
+    for (int k = 0; k < 4; k++) s->idx[i][k] = (uint32_t)i * 4 + (uint32_t)k;
   s->cap = cap;
   return true;
 }
 
-static void put_quad(rt_slot *s, int at, const rt_quad *q, const v3 c[4]) {
-  s->quads[at] = *q;
-  for (int k = 0; k < 4; k++) {
-    s->verts[at * 4 + k][0] = c[k].x, s->verts[at * 4 + k][1] = c[k].y, s->verts[at * 4 + k][2] = c[k].z;
-    s->verts[at * 4 + k][3] = 0;
+static bool scratch_reserve(rt_slot *s, int n) {
+  if (n <= s->fcap) return true;
+  int cap = s->fcap ? s->fcap : 64;
+  while (cap < n) cap *= 2;
+  void *v = realloc(s->fverts, sizeof(float[4]) * 4 * (size_t)cap);
+  if (!v) return false;
+  s->fverts = v;
+  void *q = realloc(s->fquads, sizeof(rt_quad) * (size_t)cap);
+  if (!q) return false;
+  s->fquads = q;
+  s->fcap = cap;
+  return true;
+}
+
+static void put_corners(float (*dst)[4], const v3 c[4]) {
+  for (int k = 0; k < 4; k++) dst[k][0] = c[k].x, dst[k][1] = c[k].y, dst[k][2] = c[k].z, dst[k][3] = 0;
+}
+
+/* Appends a quad to the plain (at = n_plain) or the filtered scratch list. */
+static bool push_quad(rt_slot *s, bool filtered, const rt_quad *q, const v3 c[4]) {
+  if (filtered) {
+    if (!scratch_reserve(s, s->n_quads - s->n_plain + 1)) return false;
+    int at = s->n_quads - s->n_plain;
+    s->fquads[at] = *q;
+    put_corners(&s->fverts[at * 4], c);
+  } else {
+    if (!slot_reserve(s, s->n_plain + 1)) return false;
+    s->quads[s->n_plain] = *q;
+    put_corners(&s->verts[s->n_plain * 4], c);
+    s->n_plain++;
   }
+  s->n_quads++;
+  return true;
+}
+
+/* Cut-out faces without a filter function: a face whose texels either pass or fail a fixed
+ * alpha threshold (alpha test, emissive-alpha, multitexture) is covered exactly by its
+ * passing texels, so it is emitted as rectangles of those texels (greedy: each grows right,
+ * then down) — plain quads that rays never stop for. Only for small faces with few
+ * rectangles (long slivers across a tilted face overlap in their bounding boxes and slow
+ * traversal more than the filter calls they save: 8 is the measured sweet spot on the
+ * bench mob); true when done, false to keep the face as one filtered quad. */
+#define RT_CUT_MAX_SIDE 32
+#define RT_CUT_MAX_RECTS 8
+static bool cut_out(rt_slot *s, const scn_texture *t, const rt_quad *q, const v3 c[4], bool *oom) {
+  int k = q->kind;
+  if (!t || !t->image.rgba || (q->flags & RT_QF_CULL)) return false;
+  if (k != ANIM_MAT_ALPHATEST && k != ANIM_MAT_ALPHATEST_CHANGE_COLOR && k != ANIM_MAT_MULTITEXTURE &&
+      k != ANIM_MAT_EMISSIVE_ALPHA)
+    return false;
+  float thr = k == ANIM_MAT_EMISSIVE_ALPHA ? 0.5f / 255.0f : 0.5f;
+  int w = t->image.width, h = t->image.height;
+  int x0 = q->tex_min[0], y0 = q->tex_min[1];
+  int nx = q->tex_max[0] - x0 + 1, ny = q->tex_max[1] - y0 + 1;
+  if (nx < 1 || ny < 1 || nx > RT_CUT_MAX_SIDE || ny > RT_CUT_MAX_SIDE || nx > w || ny > h) return false;
+  /* the face's UV map: uv(a, b) = uv0 + a·e1 + b·e2, inverted for the rectangles' corners */
+  float e1u = q->uv[1][0] - q->uv[0][0], e1v = q->uv[1][1] - q->uv[0][1];
+  float e2u = q->uv[3][0] - q->uv[0][0], e2v = q->uv[3][1] - q->uv[0][1];
+  float det = e1u * e2v - e1v * e2u;
+  if (!(fabsf(det) > 1e-12f)) return false;
+  float umin = rt_minf(rt_minf(q->uv[0][0], q->uv[1][0]), rt_minf(q->uv[2][0], q->uv[3][0]));
+  float umax = rt_maxf(rt_maxf(q->uv[0][0], q->uv[1][0]), rt_maxf(q->uv[2][0], q->uv[3][0]));
+  float vmin = rt_minf(rt_minf(q->uv[0][1], q->uv[1][1]), rt_minf(q->uv[2][1], q->uv[3][1]));
+  float vmax = rt_maxf(rt_maxf(q->uv[0][1], q->uv[1][1]), rt_maxf(q->uv[2][1], q->uv[3][1]));
+  uint8_t pass[RT_CUT_MAX_SIDE * RT_CUT_MAX_SIDE];
+  for (int y = 0; y < ny; y++) {
+    int yy = ((y0 + y) % h + h) % h;
+    for (int x = 0; x < nx; x++) {
+      int xx = ((x0 + x) % w + w) % w;
+      pass[y * nx + x] = t->image.rgba[((size_t)yy * w + xx) * 4 + 3] >= thr;
+    }
+  }
+  /* greedy rectangles, counted first so a face either goes whole or not at all */
+  int rect[RT_CUT_MAX_RECTS][4], nr = 0;
+  for (int y = 0; y < ny; y++)
+    for (int x = 0; x < nx; x++) {
+      if (!pass[y * nx + x]) continue;
+      int rw = 1, rh = 1;
+      while (x + rw < nx && pass[y * nx + x + rw]) rw++;
+      for (bool grow = true; grow && y + rh < ny; rh += grow) {
+        for (int i = 0; i < rw; i++) grow = grow && pass[(y + rh) * nx + x + i];
+        if (!grow) break;
+      }
+      if (nr == RT_CUT_MAX_RECTS) return false;
+      rect[nr][0] = x, rect[nr][1] = y, rect[nr][2] = rw, rect[nr][3] = rh;
+      nr++;
+      for (int j = 0; j < rh; j++) memset(&pass[(y + j) * nx + x], 0, (size_t)rw);
+    }
+  v3 o = c[0], ea = v3_sub(c[1], c[0]), eb = v3_sub(c[3], c[0]);
+  for (int i = 0; i < nr; i++) {
+    /* the rectangle's UV bounds; rows and columns on the face's border reach its UV border
+     * (the texel lookup clamps there) */
+    int ax = rect[i][0], ay = rect[i][1], bx = ax + rect[i][2], by = ay + rect[i][3];
+    float u0 = ax == 0 ? umin : (float)(x0 + ax) / (float)w, u1 = bx == nx ? umax : (float)(x0 + bx) / (float)w;
+    float v0 = ay == 0 ? vmin : (float)(y0 + ay) / (float)h, v1 = by == ny ? vmax : (float)(y0 + by) / (float)h;
+    const float cu[4] = {u0, u1, u1, u0}, cv[4] = {v0, v0, v1, v1};
+    rt_quad sq = *q;
+    v3 sc[4];
+    for (int j = 0; j < 4; j++) {
+      float du = cu[j] - q->uv[0][0], dv = cv[j] - q->uv[0][1];
+      float a = (du * e2v - dv * e2u) / det, b = (e1u * dv - e1v * du) / det;
+      sc[j] = v3_add(o, v3_add(v3_scale(ea, a), v3_scale(eb, b)));
+      sq.uv[j][0] = cu[j], sq.uv[j][1] = cv[j];
+    }
+    /* lookups stay on this rectangle's own (passing) texels */
+    sq.tex_min[0] = x0 + ax, sq.tex_max[0] = x0 + bx - 1;
+    sq.tex_min[1] = y0 + ay, sq.tex_max[1] = y0 + by - 1;
+    sq.flags &= (uint8_t)~RT_QF_FILTER;
+    if (!push_quad(s, false, &sq, sc)) {
+      *oom = true;
+      return true;
+    }
+  }
+  return true;
 }
 
 bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
@@ -105,7 +210,6 @@ bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
   s->frame = f;
   s->n_quads = s->n_plain = 0;
   if (!slot_reserve(s, ub > 0 ? ub : 1)) return false;
-  int np = 0, nf = 0; /* plain from the front, filtered from the back of [0, ub) */
   for (int l = 0; l < f->n_layers; l++) {
     const anim_layer *L = &f->layers[l];
     const geo_model *g = L->geometry;
@@ -158,29 +262,20 @@ bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
           if (plane) q.flags |= RT_QF_CULL | RT_QF_PLANE;
           bool filt = plane || (kind_needs_alpha(kind) && !rect_all_pass(tex0, &q));
           if (filt) q.flags |= RT_QF_FILTER;
-          if (filt) put_quad(s, ub - 1 - nf++, &q, cw);
-          else put_quad(s, np++, &q, cw);
+          bool oom = false;
+          if (filt && cut_out(s, tex0, &q, cw, &oom)) {
+            if (oom) return false;
+            continue;
+          }
+          if (!push_quad(s, filt, &q, cw)) return false;
         }
       }
     }
   }
-  /* the filtered block sits reversed at [ub-nf, ub): reverse it in place, then move it down
-   * to [np, np+nf) (destination never after source), keeping build order */
-  for (int i = 0, j = nf - 1; i < j; i++, j--) {
-    int a = ub - nf + i, b = ub - nf + j;
-    rt_quad tq = s->quads[a];
-    s->quads[a] = s->quads[b];
-    s->quads[b] = tq;
-    float tv[4][4];
-    memcpy(tv, s->verts[a * 4], sizeof tv);
-    memcpy(s->verts[a * 4], s->verts[b * 4], sizeof tv);
-    memcpy(s->verts[b * 4], tv, sizeof tv);
-  }
-  if (nf && ub - nf != np) {
-    memmove(&s->quads[np], &s->quads[ub - nf], sizeof(rt_quad) * (size_t)nf);
-    memmove(s->verts[np * 4], s->verts[(ub - nf) * 4], sizeof(float[4]) * 4 * (size_t)nf);
-  }
-  s->n_plain = np;
-  s->n_quads = np + nf;
+  /* the filtered quads go behind the plain ones, in build order */
+  int np = s->n_plain, nf = s->n_quads - s->n_plain;
+  if (!slot_reserve(s, np + nf)) return false;
+  memcpy(&s->quads[np], s->fquads, sizeof(rt_quad) * (size_t)nf);
+  memcpy(s->verts[np * 4], s->fverts, sizeof(float[4]) * 4 * (size_t)nf);
   return true;
 }

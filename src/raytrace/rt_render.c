@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "rt_fastmath.h"
 #include "rt_shade.h"
 
 #define TILE 16
@@ -15,7 +16,7 @@ typedef struct rt_hit {
   int what; /* 0 miss, 1 entity, 2 ground, 3 rect light */
   const rt_slot *slot;
   const rt_quad *quad;
-  int qi, tri, light;
+  int qi, light;
   float t, u, v;
 } rt_hit;
 
@@ -26,44 +27,51 @@ static void ctx_init(rt_ctx *c, const rt_renderer *r, int kind, uint32_t seed) {
   c->r = r;
 }
 
-static void trace(const rt_renderer *r, rt_ctx *c, v3 o, v3 d, float tnear, rt_hit *h) {
-  struct RTCRayHit rh;
-  rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
-  rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-  rh.ray.tnear = tnear, rh.ray.tfar = INFINITY, rh.ray.time = 0, rh.ray.mask = 0xFFFFFFFFu, rh.ray.id = 0,
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(r->top, &c->ctx, &rh);
+/* What a top-scene hit is: an entity quad, the ground or a rect light. */
+static void hit_resolve(const rt_renderer *r, unsigned geom, unsigned inst, unsigned prim, float t, float u, float v,
+                        rt_hit *h) {
   memset(h, 0, sizeof *h);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return;
-  h->t = rh.ray.tfar, h->u = rh.hit.u, h->v = rh.hit.v;
-  unsigned inst = rh.hit.instID[0];
-  if (inst != RTC_INVALID_GEOMETRY_ID) {
-    int si = (int)inst < r->inst_map_n ? r->inst_map[inst] : -1;
-    if (si < 0) return;
-    const rt_slot *s = &r->slots[si];
-    int qi = (int)(rh.hit.primID >> 1) + (rh.hit.geomID == s->geom_id[1] ? s->n_plain : 0);
+  if (geom == RTC_INVALID_GEOMETRY_ID) return;
+  h->t = t, h->u = u, h->v = v;
+  unsigned top = inst != RTC_INVALID_GEOMETRY_ID ? inst : geom;
+  int m = (int)top < r->top_map_n ? r->top_map[top] : -1;
+  if (m >= 0) {
+    const rt_slot *s = &r->slots[m >> 2];
+    bool filtered = (m & 3) == 0 ? geom == s->geom_id[1] : (m & 3) == 2;
+    int qi = (int)prim + (filtered ? s->n_plain : 0);
     if (qi >= s->n_quads) return;
-    h->what = 1, h->slot = s, h->qi = qi, h->quad = &s->quads[qi], h->tri = (int)(rh.hit.primID & 1);
+    h->what = 1, h->slot = s, h->qi = qi, h->quad = &s->quads[qi];
     return;
   }
-  if (rh.hit.geomID == r->ground_id) {
+  if (geom == r->ground_id) {
     h->what = 2;
     return;
   }
   for (int i = 0; i < r->n_lights; i++)
-    if (r->lights[i].kind == SCN_LIGHT_RECT && r->lights[i].geom_id == rh.hit.geomID) {
+    if (r->lights[i].kind == SCN_LIGHT_RECT && r->lights[i].geom_id == geom) {
       h->what = 3, h->light = i;
       return;
     }
+}
+
+/* The ray's random seed travels in its id: the filter reads it per ray (also in packets). */
+static void trace(const rt_renderer *r, rt_ctx *c, v3 o, v3 d, float tnear, rt_hit *h) {
+  struct RTCRayHit rh;
+  rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+  rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+  rh.ray.tnear = tnear, rh.ray.tfar = INFINITY, rh.ray.time = 0, rh.ray.mask = 0xFFFFFFFFu, rh.ray.id = c->seed,
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(r->top, &c->ctx, &rh);
+  hit_resolve(r, rh.hit.geomID, rh.hit.instID[0], rh.hit.primID, rh.ray.tfar, rh.hit.u, rh.hit.v, h);
 }
 
 static bool occluded(const rt_renderer *r, rt_ctx *c, v3 o, v3 d, float tfar) {
   struct RTCRay ray;
   ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
   ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
-  ray.tnear = 0, ray.tfar = tfar, ray.time = 0, ray.mask = 0xFFFFFFFFu, ray.id = 0, ray.flags = 0;
+  ray.tnear = 0, ray.tfar = tfar, ray.time = 0, ray.mask = 0xFFFFFFFFu, ray.id = c->seed, ray.flags = 0;
   rtcOccluded1(r->top, &c->ctx, &ray);
   return ray.tfar < 0;
 }
@@ -83,19 +91,20 @@ static v3 offset_origin(v3 p, v3 n, v3 d) {
 static float mis(float a, float b) { return a * a / (a * a + b * b); }
 
 /* Samples light `li`: direction, radiance, solid-angle pdf (without selection), distance. */
-static bool light_sample(const rt_renderer *r, const rt_camera *cam, int li, v3 p, const float u[2], v3 *wi, v3 *Le,
+static bool light_sample(const rt_renderer *r, int li, v3 p, const float u[2], v3 *wi, v3 *Le,
                          float *pdf, float *dist) {
   const rt_light *L = &r->lights[li];
   if (L->kind == SCN_LIGHT_ENV) {
-    *Le = rt_env_sample(&L->env, u, cam->light_rot_deg, wi, pdf);
+    *Le = rt_env_sample(&L->env, u, wi, pdf);
     *dist = INFINITY;
     return *pdf > 0;
   }
   if (L->kind == SCN_LIGHT_SUN) {
-    float ct = 1.0f - u[0] * (1.0f - L->cos_max), st = sqrtf(rt_maxf(0, 1 - ct * ct)), ph = 2 * RT_PI * u[1];
+    float ct = 1.0f - u[0] * (1.0f - L->cos_max), st = sqrtf(rt_maxf(0, 1 - ct * ct)), sp, cp;
+    rt_sincos_turn(u[1], &sp, &cp);
     v3 axis = L->dir_frame, t, b;
     v3_basis(axis, &t, &b);
-    *wi = v3_add(v3_add(v3_scale(t, st * cosf(ph)), v3_scale(b, st * sinf(ph))), v3_scale(axis, ct));
+    *wi = v3_add(v3_add(v3_scale(t, st * cp), v3_scale(b, st * sp)), v3_scale(axis, ct));
     *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
     *Le = L->radiance;
     *dist = INFINITY;
@@ -116,13 +125,13 @@ static bool light_sample(const rt_renderer *r, const rt_camera *cam, int li, v3 
 
 /* Radiance of the environment and suns along an escaping ray, MIS-weighted against the
  * BSDF pdf (bsdf_pdf = 0: no weighting, e.g. camera rays). */
-static v3 escaped(const rt_renderer *r, const rt_camera *cam, v3 d, float bsdf_pdf, float sel) {
+static v3 escaped(const rt_renderer *r, v3 d, float bsdf_pdf, float sel) {
   v3 L = v3_make(0, 0, 0);
   for (int i = 0; i < r->n_lights; i++) {
     const rt_light *l = &r->lights[i];
     if (l->kind == SCN_LIGHT_ENV) {
       float pe;
-      v3 e = rt_env_eval_pdf(&l->env, d, cam->light_rot_deg, bsdf_pdf > 0 ? &pe : NULL);
+      v3 e = rt_env_eval_pdf(&l->env, d, bsdf_pdf > 0 ? &pe : NULL);
       float w = bsdf_pdf > 0 ? mis(bsdf_pdf, sel * pe) : 1.0f;
       L = v3_add(L, v3_scale(e, w));
     } else if (l->kind == SCN_LIGHT_SUN) {
@@ -147,8 +156,12 @@ static v3 clamp_c(v3 c, float m) {
   return m > 0 && x > m ? v3_scale(c, m / x) : c;
 }
 
+/* Tent-filter offset for u ∈ [0, 1): rad·(√(2u) − 1) below ½, rad·(1 − √(2 − 2u)) above
+ * (2 − 2u = 2·(1 − u) exactly there). Branch-free: the half of a random u is unpredictable. */
 static float tent(float u, float rad) {
-  return u < 0.5f ? rad * (sqrtf(2.0f * u) - 1.0f) : rad * (1.0f - sqrtf(2.0f - 2.0f * u));
+  float lo = u < 0.5f ? u : 1.0f - u;
+  float r = rad * (sqrtf(2.0f * lo) - 1.0f);
+  return u < 0.5f ? r : -r;
 }
 
 typedef struct rt_job {
@@ -238,35 +251,79 @@ static void screen_bounds(rt_job *J) {
   J->mask = mask;
 }
 
-static void path_sample(rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int px, int py, uint32_t si,
+/* A camera sample's start: its sampler (past the film dimension) and camera ray. */
+typedef struct cam_sample {
+  rt_sampler s;
+  v3 org, dir;
+} cam_sample;
+
+static void camera_sample(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t si, cam_sample *cs) {
+  const rt_options *o = &J->r->o;
+  rt_sampler_begin(&cs->s, pd, si);
+  float u2[2];
+  rt_sampler_2d(&cs->s, u2);
+  float sx = px + 0.5f + tent(u2[0], o->filter_radius), sy = py + 0.5f + tent(u2[1], o->filter_radius);
+  rt_camera_ray(J->cam, o->width, o->height, sx, sy, &cs->org, &cs->dir);
+}
+
+/* The camera rays of up to RT_PACKET samples of one pixel, traced as one Embree packet: they
+ * start at one eye and pass through one pixel's filter footprint, so the packet traverses
+ * the BVH almost as cheaply as one ray. */
+#define RT_PACKET 16
+static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int px, int py, uint32_t s0,
+                          int n, cam_sample *cs, rt_hit *hits) {
+  const rt_renderer *r = J->r;
+  _Alignas(64) int valid[RT_PACKET];
+  struct RTCRayHit16 rh;
+  for (int j = 0; j < RT_PACKET; j++) {
+    valid[j] = 0;
+    if (j >= n) continue;
+    uint32_t si = s0 + (uint32_t)j;
+    camera_sample(J, pd, px, py, si, &cs[j]);
+    valid[j] = -1;
+    rh.ray.org_x[j] = cs[j].org.x, rh.ray.org_y[j] = cs[j].org.y, rh.ray.org_z[j] = cs[j].org.z;
+    rh.ray.dir_x[j] = cs[j].dir.x, rh.ray.dir_y[j] = cs[j].dir.y, rh.ray.dir_z[j] = cs[j].dir.z;
+    rh.ray.tnear[j] = 0, rh.ray.tfar[j] = INFINITY, rh.ray.time[j] = 0, rh.ray.mask[j] = 0xFFFFFFFFu;
+    rh.ray.id[j] = rt_hash_combine(cs[j].s.pixel_seed ^ si, 0u), rh.ray.flags[j] = 0;
+    rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rt_ctx c;
+  ctx_init(&c, r, RT_RAY_CAMERA, 0);
+  rtcIntersect16(valid, r->top, &c.ctx, &rh);
+  for (int j = 0; j < n; j++)
+    hit_resolve(r, rh.hit.geomID[j], rh.hit.instID[0][j], rh.hit.primID[j], rh.ray.tfar[j], rh.hit.u[j], rh.hit.v[j],
+                &hits[j]);
+  st->camera_rays += (uint64_t)n;
+}
+
+/* One path from its camera sample and the camera ray's hit. */
+static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t si, const rt_hit *first,
                         px_acc *acc) {
   const rt_renderer *r = J->r;
   const rt_options *o = &r->o;
-  const rt_camera *cam = J->cam;
-  rt_sampler s;
-  rt_sampler_begin(&s, pd, si);
-  float u2[2];
-  rt_sampler_2d(&s, u2);
-  float sx = px + 0.5f + tent(u2[0], o->filter_radius), sy = py + 0.5f + tent(u2[1], o->filter_radius);
-  v3 org, dir;
-  rt_camera_ray(cam, o->width, o->height, sx, sy, &org, &dir);
+  rt_sampler s = cs->s;
+  v3 org = cs->org, dir = cs->dir;
   v3 L = v3_make(0, 0, 0), beta = v3_make(1, 1, 1);
   float cov = 0, prev_pdf = 0, tnear = 0;
   int nl = r->n_lights;
   float sel = nl > 0 ? 1.0f / nl : 0;
   rt_ctx c;
   for (int depth = 0;; depth++) {
-    ctx_init(&c, r, depth == 0 ? RT_RAY_CAMERA : RT_RAY_BOUNCE, rt_hash_combine(s.pixel_seed ^ si, (uint32_t)depth));
     rt_hit h;
-    trace(r, &c, org, dir, tnear, &h);
+    if (depth == 0) {
+      h = *first;
+    } else {
+      ctx_init(&c, r, RT_RAY_BOUNCE, rt_hash_combine(s.pixel_seed ^ si, (uint32_t)depth));
+      trace(r, &c, org, dir, tnear, &h);
+      st->bounce_rays++;
+    }
     tnear = 0;
-    if (depth == 0) st->camera_rays++;
-    else st->bounce_rays++;
     if (h.what == 0) {
       if (depth == 0) {
-        if (o->background_visible) L = escaped(r, cam, dir, 0, sel);
+        if (o->background_visible) L = escaped(r, dir, 0, sel);
       } else {
-        L = v3_add(L, clamp_c(v3_mul(beta, escaped(r, cam, dir, prev_pdf, sel)), depth >= 1 ? o->clamp : 0));
+        L = v3_add(L, clamp_c(v3_mul(beta, escaped(r, dir, prev_pdf, sel)), depth >= 1 ? o->clamp : 0));
       }
       break;
     }
@@ -303,7 +360,7 @@ static void path_sample(rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int p
             rt_sampler_2d(&s, lu);
             v3 wi, Le;
             float pl, dist;
-            if (!light_sample(r, cam, li, p, lu, &wi, &Le, &pl, &dist) || wi.y <= 0) continue;
+            if (!light_sample(r, li, p, lu, &wi, &Le, &pl, &dist) || wi.y <= 0) continue;
             float un = (0.2126f * Le.x + 0.7152f * Le.y + 0.0722f * Le.z) * wi.y / (pl * (float)reps);
             if (!isfinite(un)) continue;
             ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s.pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k)));
@@ -315,7 +372,7 @@ static void path_sample(rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int p
         break;
       }
     } else {
-      rt_surface_eval(h.slot, h.quad, h.tri, h.u, h.v, &sf);
+      rt_surface_eval(h.slot, h.quad, h.u, h.v, &sf);
       n = sf.n;
       if (sf.additive) {
         L = v3_add(L, v3_mul(beta, sf.emission));
@@ -333,18 +390,21 @@ static void path_sample(rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int p
     if (v3_dot(n, wo) < 0) n = v3_scale(n, -1.0f);
     if (depth + 1 > o->max_depth) break;
     if (v3_maxc(sf.albedo) <= 0 && !sf.pbr) break;
-    /* next-event estimation: one light, chosen uniformly. Dimensions per vertex: (light
-     * choice, lobe choice), light position, BSDF direction; Russian roulette uses a hash */
-    float uc[2], lu[2];
-    rt_sampler_2d(&s, uc);
-    float ul = uc[0];
+    /* next-event estimation: one light, chosen uniformly. Two 2D dimensions per vertex: the
+     * light point (its first coordinate also picks the light: the fraction left over is
+     * again uniform) and the BSDF direction (whose first coordinate also picks the lobe);
+     * Russian roulette uses a hash */
+    float lu[2];
     rt_sampler_2d(&s, lu);
     if (nl > 0) {
-      int li = (int)(ul * nl);
+      float t = lu[0] * (float)nl;
+      int li = (int)t;
       if (li >= nl) li = nl - 1;
+      lu[0] = t - (float)li;
+      if (lu[0] > 0.99999994f) lu[0] = 0.99999994f;
       v3 wi, Le;
       float pl, dist;
-      if (light_sample(r, cam, li, p, lu, &wi, &Le, &pl, &dist)) {
+      if (light_sample(r, li, p, lu, &wi, &Le, &pl, &dist)) {
         float pb;
         v3 f = rt_bsdf_eval(&sf, n, wo, wi, &pb);
         if (v3_maxc(f) > 0) {
@@ -361,10 +421,9 @@ static void path_sample(rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int p
     /* continue the path by BSDF sampling */
     float bu[2];
     rt_sampler_2d(&s, bu);
-    float ulobe = uc[1];
     v3 wi, wgt;
     float pdf;
-    if (!rt_bsdf_sample(&sf, n, wo, bu, ulobe, &wi, &wgt, &pdf)) break;
+    if (!rt_bsdf_sample(&sf, n, wo, bu, &wi, &wgt, &pdf)) break;
     beta = v3_mul(beta, wgt);
     prev_pdf = pdf;
     org = offset_origin(p, n, wi);
@@ -407,7 +466,7 @@ static void game_pixel(const rt_renderer *r, const rt_camera *cam, int px, int p
     trace(r, &c, org, dir, tnear, &h);
     if (h.what != 1) break; /* ground and lights are not part of the game look */
     rt_surface sf;
-    rt_surface_eval(h.slot, h.quad, h.tri, h.u, h.v, &sf);
+    rt_surface_eval(h.slot, h.quad, h.u, h.v, &sf);
     v3 n = sf.n;
     if (v3_dot(n, dir) > 0) n = v3_scale(n, -1.0f);
     if (!g->hit) {
@@ -454,6 +513,7 @@ static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
     for (int x = x0; x < x1; x++) {
       size_t i = (size_t)y * f->width + x;
       if (J->cull && (x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1 || (J->mask && !J->mask[i]))) {
+        if (f->zeroed) continue;
         memset(&f->rgba[i * 4], 0, sizeof(float) * 4);
         if (f->albedo) memset(&f->albedo[i * 3], 0, sizeof(float) * 3);
         if (f->normal) memset(&f->normal[i * 3], 0, sizeof(float) * 3);
@@ -475,7 +535,13 @@ static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
         memset(&acc, 0, sizeof acc);
         rt_pixel_dims pd;
         rt_sampler_pixel(&pd, r->o.seed, r->frame, x, y);
-        for (int s = 0; s < r->o.spp; s++) path_sample(J, st, &pd, x, y, (uint32_t)s, &acc);
+        for (int s0 = 0; s0 < r->o.spp; s0 += RT_PACKET) {
+          int n = r->o.spp - s0 < RT_PACKET ? r->o.spp - s0 : RT_PACKET;
+          cam_sample cs[RT_PACKET];
+          rt_hit hits[RT_PACKET];
+          camera_packet(J, st, &pd, x, y, (uint32_t)s0, n, cs, hits);
+          for (int j = 0; j < n; j++) path_sample(J, st, &cs[j], (uint32_t)(s0 + j), &hits[j], &acc);
+        }
         double inv = 1.0 / r->o.spp;
         double a = acc.cov * inv;
         if (acc.catch_n > 0 && acc.catch_u > 0) {
@@ -528,14 +594,16 @@ static void bare_tile(rt_job *J, rt_thread_stats *st, int tile) {
           rt_sampler_2d(&s, bu);
           v3 t, b;
           v3_basis(n, &t, &b);
-          float rr = sqrtf(lu[0]), ph = 2 * RT_PI * lu[1];
-          v3 wl = v3_add(v3_add(v3_scale(t, rr * cosf(ph)), v3_scale(b, rr * sinf(ph))), v3_scale(n, sqrtf(1 - lu[0])));
+          float rr = sqrtf(lu[0]), sp, cp;
+          rt_sincos_turn(lu[1], &sp, &cp);
+          v3 wl = v3_add(v3_add(v3_scale(t, rr * cp), v3_scale(b, rr * sp)), v3_scale(n, sqrtf(1 - lu[0])));
           st->shadow_rays++;
           ctx_init(&c, r, RT_RAY_SHADOW, 7);
           (void)occluded(r, &c, offset_origin(p, n, wl), wl, INFINITY);
           if (h.what == 2 && depth == 0 && r->o.shadow_catcher) break;
-          rr = sqrtf(bu[0]), ph = 2 * RT_PI * bu[1];
-          dir = v3_add(v3_add(v3_scale(t, rr * cosf(ph)), v3_scale(b, rr * sinf(ph))), v3_scale(n, sqrtf(1 - bu[0])));
+          rr = sqrtf(bu[0]);
+          rt_sincos_turn(bu[1], &sp, &cp);
+          dir = v3_add(v3_add(v3_scale(t, rr * cp), v3_scale(b, rr * sp)), v3_scale(n, sqrtf(1 - bu[0])));
           org = offset_origin(p, n, dir);
           if (depth + 1 >= r->o.rr_depth && rt_sampler_1d(&s) < 0.5f) break;
         }
@@ -574,7 +642,10 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
   cam_copy.tan_half_ = tanf(cam_copy.fov_deg * 0.5f * (RT_PI / 180.0f));
   const rt_camera *cam = &cam_copy;
   /* the lights of this frame, turned with a turntable camera (once, not per ray) */
-  for (int i = 0; i < r->n_lights; i++) r->lights[i].dir_frame = rt_rot_y(r->lights[i].dir, cam->light_rot_deg);
+  for (int i = 0; i < r->n_lights; i++) {
+    r->lights[i].dir_frame = rt_rot_y(r->lights[i].dir, cam->light_rot_deg);
+    if (r->lights[i].kind == SCN_LIGHT_ENV) rt_env_set_rotation(&r->lights[i].env, cam->light_rot_deg);
+  }
   J.r = r, J.cam = cam, J.film = film, J.bare = bare;
   if (!bare) screen_bounds(&J);
   J.tiles_x = (r->o.width + TILE - 1) / TILE;
@@ -634,6 +705,7 @@ bool rt_renderer_render(rt_renderer *r, const rt_camera *cam, rt_film *film, mr_
   r->stats.shadow_rays = sum.shadow_rays;
   r->stats.nonfinite = sum.nonfinite;
   r->stats.render_seconds = secs;
+  film->zeroed = false;
   if (sum.nonfinite)
     mr_warning(diags, RT_W_NONFINITE, NULL, "frame %d: %llu non-finite samples were zeroed", r->frame,
                (unsigned long long)sum.nonfinite);
@@ -672,6 +744,7 @@ bool rt_film_init(rt_film *f, int width, int height, unsigned aovs) {
     rt_film_fini(f);
     return false;
   }
+  f->zeroed = true;
   return true;
 }
 

@@ -1,6 +1,7 @@
 /* rt_scene — the renderer object: options, the Embree device (error callback →
- * diagnostics), the top scene (static ground and rect lights built once, one instance per
- * entity), per-entity scenes rebuilt (LOW quality) or refit every frame, and the filter
+ * diagnostics), the top scene (static ground and rect lights built once; the first entity's
+ * quads, one instance per further entity), entity geometry rebuilt (LOW quality) or refit
+ * every frame, and the filter
  * function that gives alpha test, stochastic blend and one-sided planes to every ray kind. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -66,7 +67,7 @@ static void quad_filter(const struct RTCFilterFunctionNArguments *args) {
   for (unsigned i = 0; i < args->N; i++) {
     if (!args->valid[i]) continue;
     unsigned prim = hitn_prim(args->hit, args->N, i);
-    int qi = s->n_plain + (int)(prim >> 1);
+    int qi = s->n_plain + (int)prim;
     if (qi >= s->n_quads) continue;
     const rt_quad *q = &s->quads[qi];
     if (q->flags & RT_QF_CULL) {
@@ -80,14 +81,15 @@ static void quad_filter(const struct RTCFilterFunctionNArguments *args) {
     int k = q->kind;
     if (k == ANIM_MAT_OPAQUE || k == ANIM_MAT_OPAQUE_NOCULL || k == ANIM_MAT_EMISSIVE || k == ANIM_MAT_CHANGE_COLOR)
       continue;
-    float a = rt_quad_alpha(s, q, hitn_f(args->hit, args->N, i, 3), hitn_f(args->hit, args->N, i, 4), (int)(prim & 1));
+    float a = rt_quad_alpha(s, q, hitn_f(args->hit, args->N, i, 3), hitn_f(args->hit, args->N, i, 4));
     bool keep;
     if (k == ANIM_MAT_EMISSIVE_ALPHA) keep = a >= 0.5f / 255.0f;
     else if (k == ANIM_MAT_ALPHABLEND || k == ANIM_MAT_ADDITIVE) {
       if (c->kind == RT_RAY_GAME) keep = a >= 0.5f / 255.0f; /* composited in order by the caller */
       else if (k == ANIM_MAT_ADDITIVE && c->kind == RT_RAY_SHADOW) keep = false;
       else {
-        uint32_t h = rt_hash(rt_hash_combine(rt_hash_combine(c->seed, (uint32_t)s->index), (uint32_t)qi));
+        uint32_t seed = ((const unsigned *)args->ray)[10 * args->N + i]; /* RTCRayN id: the ray's seed */
+        uint32_t h = rt_hash(rt_hash_combine(rt_hash_combine(seed, (uint32_t)s->index), (uint32_t)qi));
         keep = (float)(h >> 8) * (1.0f / 16777216.0f) < a;
       }
     } else keep = a >= 0.5f;
@@ -95,43 +97,83 @@ static void quad_filter(const struct RTCFilterFunctionNArguments *args) {
   }
 }
 
-static void slot_init(rt_renderer *r, rt_slot *s, int index) {
+/* Records what a top-scene geometry id stands for (slot·4 + 0 instance, 1 plain, 2 filtered). */
+static bool top_map_set(rt_renderer *r, unsigned id, int v) {
+  if ((int)id >= r->top_map_n) {
+    int nn = (int)id * 2 + 8;
+    int *m = realloc(r->top_map, sizeof(int) * (size_t)nn);
+    if (!m) return false;
+    for (int k = r->top_map_n; k < nn; k++) m[k] = -1;
+    r->top_map = m;
+    r->top_map_n = nn;
+  }
+  r->top_map[id] = v;
+  return true;
+}
+
+static bool slot_init(rt_renderer *r, rt_slot *s, int index) {
   memset(s, 0, sizeof *s);
   s->r = r;
   s->index = index;
-  s->scene = rtcNewScene(r->device);
-  rtcSetSceneFlags(s->scene, RTC_SCENE_FLAG_DYNAMIC);
-  rtcSetSceneBuildQuality(s->scene, RTC_BUILD_QUALITY_LOW);
+  bool flat = index == 0;
+  if (!flat) {
+    s->scene = rtcNewScene(r->device);
+    rtcSetSceneFlags(s->scene, RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneBuildQuality(s->scene, RTC_BUILD_QUALITY_LOW);
+  }
+  bool ok = true;
   for (int k = 0; k < 2; k++) {
-    s->geom[k] = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryBuildQuality(s->geom[k], RTC_BUILD_QUALITY_LOW);
+    s->geom[k] = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_QUAD);
+    rtcSetGeometryBuildQuality(s->geom[k], s->scene ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
     rtcSetGeometryUserData(s->geom[k], s);
     if (k == 1) {
       rtcSetGeometryIntersectFilterFunction(s->geom[k], quad_filter);
       rtcSetGeometryOccludedFilterFunction(s->geom[k], quad_filter);
     }
-    s->geom_id[k] = rtcAttachGeometry(s->scene, s->geom[k]);
     rtcDisableGeometry(s->geom[k]);
+    s->geom_id[k] = rtcAttachGeometry(flat ? r->top : s->scene, s->geom[k]);
+    if (flat) ok = ok && top_map_set(r, s->geom_id[k], index * 4 + 1 + k);
   }
-  s->instance = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_INSTANCE);
-  rtcSetGeometryInstancedScene(s->instance, s->scene);
-  const float id[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-  rtcSetGeometryTransform(s->instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, id);
-  rtcCommitGeometry(s->instance);
-  s->inst_id = rtcAttachGeometry(r->top, s->instance);
-  rtcDisableGeometry(s->instance);
+  s->inst_id = RTC_INVALID_GEOMETRY_ID;
+  if (!flat) {
+    s->instance = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(s->instance, s->scene);
+    const float id[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    rtcSetGeometryTransform(s->instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, id);
+    rtcDisableGeometry(s->instance);
+    rtcCommitGeometry(s->instance);
+    s->inst_id = rtcAttachGeometry(r->top, s->instance);
+    ok = ok && top_map_set(r, s->inst_id, index * 4);
+  }
   s->built_quads = s->built_plain = -1;
+  return ok;
 }
 
 static void slot_fini(rt_renderer *r, rt_slot *s) {
   if (s->instance) rtcDetachGeometry(r->top, s->inst_id);
-  for (int k = 0; k < 2; k++)
-    if (s->geom[k]) rtcReleaseGeometry(s->geom[k]);
+  for (int k = 0; k < 2; k++) {
+    if (!s->geom[k]) continue;
+    if (!s->scene) rtcDetachGeometry(r->top, s->geom_id[k]);
+    rtcReleaseGeometry(s->geom[k]);
+  }
   if (s->instance) rtcReleaseGeometry(s->instance);
   if (s->scene) rtcReleaseScene(s->scene);
   free(s->verts);
-  free(s->tris);
+  free(s->idx);
   free(s->quads);
+  free(s->fquads);
+  free(s->fverts);
+}
+
+/* Enables or disables what makes a slot visible in the top scene. */
+static void slot_show(rt_slot *s, bool on) {
+  if (s->instance) {
+    if (on) rtcEnableGeometry(s->instance);
+    else rtcDisableGeometry(s->instance);
+    rtcCommitGeometry(s->instance);
+  } else if (!on) {
+    for (int k = 0; k < 2; k++) rtcDisableGeometry(s->geom[k]);
+  }
 }
 
 /* Commits one entity's posed buffers: refit when the topology is what the BVH holds. */
@@ -148,14 +190,16 @@ static bool slot_commit(rt_slot *s, bool *refit) {
     }
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, s->verts, 0, sizeof(float[4]),
                                (size_t)nv);
-    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, s->tris,
-                               sizeof(uint32_t[3]) * 2 * (size_t)first, sizeof(uint32_t[3]), 2 * (size_t)count);
-    rtcSetGeometryBuildQuality(g, same ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_LOW);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, s->idx,
+                               sizeof(uint32_t[4]) * (size_t)first, sizeof(uint32_t[4]), (size_t)count);
+    rtcSetGeometryBuildQuality(g, same  ? RTC_BUILD_QUALITY_REFIT
+                                  : s->scene ? RTC_BUILD_QUALITY_LOW
+                                             : RTC_BUILD_QUALITY_MEDIUM);
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcEnableGeometry(g);
     rtcCommitGeometry(g);
   }
-  rtcCommitScene(s->scene);
+  if (s->scene) rtcCommitScene(s->scene);
   s->built_quads = s->n_quads;
   s->built_plain = s->n_plain;
   return true;
@@ -210,7 +254,9 @@ rt_renderer *rt_renderer_create(const rt_options *opts, const scn_light *lights,
   }
   rtcSetDeviceErrorFunction(r->device, rt_embree_error, r);
   r->top = rtcNewScene(r->device);
-  rtcSetSceneBuildQuality(r->top, RTC_BUILD_QUALITY_LOW);
+  /* MEDIUM (SAH): the first entity's quads are built here; 8 % fewer instructions per frame
+   * than LOW on a 40-box mob, and a few hundred quads or instances build in microseconds */
+  rtcSetSceneBuildQuality(r->top, RTC_BUILD_QUALITY_MEDIUM);
   rtcSetSceneFlags(r->top, RTC_SCENE_FLAG_DYNAMIC);
   r->ground_id = RTC_INVALID_GEOMETRY_ID;
   if (o.look == RT_LOOK_PATH && o.ground) {
@@ -240,7 +286,7 @@ void rt_renderer_destroy(rt_renderer *r) {
   if (!r) return;
   for (int i = 0; i < r->n_slots; i++) slot_fini(r, &r->slots[i]);
   free(r->slots);
-  free(r->inst_map);
+  free(r->top_map);
   rt_lights_destroy(r);
   if (r->top) rtcReleaseScene(r->top);
   if (r->device) rtcReleaseDevice(r->device);
@@ -261,24 +307,18 @@ bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, 
     if (!ns) return false;
     for (int i = 0; i < r->n_slots; i++) slot_fini(r, &r->slots[i]);
     free(r->slots);
-    for (int k = 0; k < r->inst_map_n; k++) r->inst_map[k] = -1;
+    for (int k = 0; k < r->top_map_n; k++) r->top_map[k] = -1;
     r->slots = ns;
     r->cap_slots = cap;
     r->n_slots = 0;
   }
   while (r->n_slots < n) {
-    slot_init(r, &r->slots[r->n_slots], r->n_slots);
-    rt_slot *s = &r->slots[r->n_slots];
-    if ((int)s->inst_id >= r->inst_map_n) {
-      int nn = (int)s->inst_id * 2 + 8;
-      int *m = realloc(r->inst_map, sizeof(int) * (size_t)nn);
-      if (!m) return false;
-      for (int k = r->inst_map_n; k < nn; k++) m[k] = -1;
-      r->inst_map = m;
-      r->inst_map_n = nn;
-    }
-    r->inst_map[s->inst_id] = r->n_slots;
+    bool ok = slot_init(r, &r->slots[r->n_slots], r->n_slots);
     r->n_slots++;
+    if (!ok) {
+      mr_error(diags, RT_E_EMBREE, NULL, "out of memory creating the entity geometry");
+      return false;
+    }
   }
   bool all_refit = n > 0;
   int nq = 0;
@@ -286,8 +326,7 @@ bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, 
   for (int i = 0; i < r->n_slots; i++) {
     rt_slot *s = &r->slots[i];
     if (i >= n || !entities[i]) {
-      rtcDisableGeometry(s->instance);
-      rtcCommitGeometry(s->instance);
+      slot_show(s, false);
       s->n_quads = 0;
       continue;
     }
@@ -299,9 +338,7 @@ bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, 
     slot_commit(s, &refit);
     all_refit = all_refit && refit;
     nq += s->n_quads;
-    if (s->n_quads) rtcEnableGeometry(s->instance);
-    else rtcDisableGeometry(s->instance);
-    rtcCommitGeometry(s->instance);
+    slot_show(s, s->n_quads > 0);
     for (int v = 0; v < s->n_quads * 4; v++)
       for (int k = 0; k < 3; k++) {
         float x = s->verts[v][k];

@@ -3,17 +3,29 @@
  * texture sets, and the BSDFs (Lambert; GGX specular over Lambert when a texture set exists). */
 #include <string.h>
 
+#include "rt_fastmath.h"
 #include "rt_shade.h"
 
-void rt_quad_uv(const rt_quad *q, int tri, float bu, float bv, float uv[2]) {
-  /* triangle 0 = corners (0,1,2), triangle 1 = (0,2,3); Embree: p = (1-u-v)·v0 + u·v1 + v·v2 */
-  int i1 = tri ? 2 : 1, i2 = tri ? 3 : 2;
-  float w0 = 1.0f - bu - bv;
-  uv[0] = w0 * q->uv[0][0] + bu * q->uv[i1][0] + bv * q->uv[i2][0];
-  uv[1] = w0 * q->uv[0][1] + bu * q->uv[i1][1] + bv * q->uv[i2][1];
+void rt_quad_uv(const rt_quad *q, float bu, float bv, float uv[2]) {
+  /* corner 0 + u·(1 − 0) + v·(3 − 0): Embree's quad parameters. Exact on both triangles of
+   * the quad because the UV corners form a parallelogram: every Bedrock face is a texture
+   * rectangle (box UV or per-face uv + uv_size, uv_rotation in quarter turns) */
+  uv[0] = q->uv[0][0] + bu * (q->uv[1][0] - q->uv[0][0]) + bv * (q->uv[3][0] - q->uv[0][0]);
+  uv[1] = q->uv[0][1] + bu * (q->uv[1][1] - q->uv[0][1]) + bv * (q->uv[3][1] - q->uv[0][1]);
 }
 
 static int wrap(int x, int n) { return x >= 0 && x < n ? x : ((x % n) + n) % n; }
+
+/* floor(f) as an int, saturated to ±1e8; NaN and ±infinity give 0 (the texel index rule) */
+static inline int texel_floor(float f) {
+  if (f >= -1e8f && f <= 1e8f) {
+    int i = (int)f;
+    return i - (f < (float)i);
+  }
+  if (f > 1e8f && f <= 3.4e38f) return 100000000;
+  if (f < -1e8f && f >= -3.4e38f) return -100000000;
+  return 0;
+}
 
 void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
               float out[4]) {
@@ -26,15 +38,11 @@ void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const
     return;
   }
   int w = t->image.width, h = t->image.height;
-  float fx = floorf(u * (float)w), fy = floorf(v * (float)h);
-  int x = isfinite(fx) ? (int)rt_maxf(rt_minf(fx, 1e8f), -1e8f) : 0;
-  int y = isfinite(fy) ? (int)rt_maxf(rt_minf(fy, 1e8f), -1e8f) : 0;
+  int x = texel_floor(u * (float)w), y = texel_floor(v * (float)h);
   if (clamp_rect) {
     /* stay inside the face's own rectangle: no bleeding at edges, u = 1 stays on the face */
-    if (x < tmin[0]) x = tmin[0];
-    if (x > tmax[0]) x = tmax[0];
-    if (y < tmin[1]) y = tmin[1];
-    if (y > tmax[1]) y = tmax[1];
+    x = x < tmin[0] ? tmin[0] : x > tmax[0] ? tmax[0] : x;
+    y = y < tmin[1] ? tmin[1] : y > tmax[1] ? tmax[1] : y;
     x = wrap(x, w), y = wrap(y, h);
   } else {
     x = x < 0 ? 0 : x >= w ? w - 1 : x;
@@ -45,19 +53,19 @@ void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const
 
 static const scn_texture *slot_tex(const anim_layer *L, int i) { return i < L->n_textures ? L->textures[i] : NULL; }
 
-float rt_quad_alpha(const rt_slot *s, const rt_quad *q, float bu, float bv, int tri) {
+float rt_quad_alpha(const rt_slot *s, const rt_quad *q, float bu, float bv) {
   const anim_layer *L = &s->frame->layers[q->layer];
   float uv[2], t[4];
-  rt_quad_uv(q, tri, bu, bv, uv);
+  rt_quad_uv(q, bu, bv, uv);
   rt_texel(slot_tex(L, 0), uv[0], uv[1], q->tex_min, q->tex_max, true, t);
   return t[3];
 }
 
-void rt_surface_eval(const rt_slot *s, const rt_quad *q, int tri, float bu, float bv, rt_surface *out) {
+void rt_surface_eval(const rt_slot *s, const rt_quad *q, float bu, float bv, rt_surface *out) {
   const anim_layer *L = &s->frame->layers[q->layer];
   memset(out, 0, sizeof *out);
   float uv[2], t[4];
-  rt_quad_uv(q, tri, bu, bv, uv);
+  rt_quad_uv(q, bu, bv, uv);
   const scn_texture *t0 = slot_tex(L, 0);
   rt_texel(t0, uv[0], uv[1], q->tex_min, q->tex_max, true, t);
   v3 rgb = v3_make(t[0], t[1], t[2]);
@@ -153,20 +161,28 @@ v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf) {
   return v3_add(spec, diff);
 }
 
-bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u[2], float ul, v3 *wi, v3 *weight, float *pdf) {
+bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u_in[2], v3 *wi, v3 *weight, float *pdf) {
   v3 t, b;
   v3_basis(n, &t, &b);
-  float ps = spec_prob(s);
-  if (s->pbr && ul < ps) {
+  float ps = spec_prob(s), u[2] = {u_in[0], u_in[1]};
+  bool spec = false;
+  if (s->pbr) { /* the lobe from u[0], then u[0] rescaled to what is left of its interval */
+    spec = u[0] < ps;
+    u[0] = spec ? u[0] / ps : (u[0] - ps) / (1.0f - ps);
+    u[0] = rt_minf(rt_maxf(u[0], 0.0f), 0.99999994f);
+  }
+  if (spec) {
     float a = s->rough * s->rough, a2 = rt_maxf(a * a, 1e-6f);
     float cos_t = sqrtf((1.0f - u[0]) / (1.0f + (a2 - 1.0f) * u[0])), sin_t = sqrtf(rt_maxf(0, 1.0f - cos_t * cos_t));
-    float phi = 2.0f * RT_PI * u[1];
-    v3 h = v3_add(v3_add(v3_scale(t, sin_t * cosf(phi)), v3_scale(b, sin_t * sinf(phi))), v3_scale(n, cos_t));
+    float sp, cp;
+    rt_sincos_turn(u[1], &sp, &cp);
+    v3 h = v3_add(v3_add(v3_scale(t, sin_t * cp), v3_scale(b, sin_t * sp)), v3_scale(n, cos_t));
     *wi = v3_sub(v3_scale(h, 2.0f * v3_dot(wo, h)), wo);
   } else {
-    float r = sqrtf(u[0]), phi = 2.0f * RT_PI * u[1];
+    float r = sqrtf(u[0]), sp, cp;
     float z = sqrtf(rt_maxf(0, 1.0f - u[0]));
-    *wi = v3_add(v3_add(v3_scale(t, r * cosf(phi)), v3_scale(b, r * sinf(phi))), v3_scale(n, z));
+    rt_sincos_turn(u[1], &sp, &cp);
+    *wi = v3_add(v3_add(v3_scale(t, r * cp), v3_scale(b, r * sp)), v3_scale(n, z));
   }
   v3 f = rt_bsdf_eval(s, n, wo, *wi, pdf);
   if (!(*pdf > 1e-8f)) return false;

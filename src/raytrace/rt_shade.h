@@ -16,9 +16,11 @@ typedef struct rt_surface {
   int bone;
 } rt_surface;
 
-void rt_surface_eval(const rt_slot *s, const rt_quad *q, int tri, float bu, float bv, rt_surface *out);
+void rt_surface_eval(const rt_slot *s, const rt_quad *q, float bu, float bv, rt_surface *out);
 /* f·cos and the sampling pdf (solid angle) for the pair. n faces wo. */
 v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf);
-bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u[2], float ul, v3 *wi, v3 *weight, float *pdf);
+/* Samples a direction: u[0] picks the lobe (PBR: specular with probability 0.25 + 0.6·metal)
+ * and, rescaled, drives it together with u[1]. */
+bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u[2], v3 *wi, v3 *weight, float *pdf);
 
 #endif

@@ -3,7 +3,7 @@
 #ifndef MR_RT_SOBOL_TABLE_H
 #define MR_RT_SOBOL_TABLE_H
 #include <stdint.h>
-static const uint32_t rt_sobol1_rev_table[4][256] = {
+const uint32_t rt_sobol1_rev_table[4][256] = {
   {
     0x00000000u, 0x00000001u, 0x00000003u, 0x00000002u, 0x00000005u, 0x00000004u, 0x00000006u, 0x00000007u,
     0x0000000fu, 0x0000000eu, 0x0000000cu, 0x0000000du, 0x0000000au, 0x0000000bu, 0x00000009u, 0x00000008u,

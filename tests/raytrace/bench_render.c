@@ -98,7 +98,9 @@ int main(int argc, char **argv) {
   }
   double pt_rate = rays / render;
   if (single) {
-    printf("single frame: build %.3f ms, render %.3f s, %.1f M rays\n", build * 1e3, render, rays * 1e-6);
+    const rt_stats *s = rt_renderer_stats(r);
+    printf("single frame: %d quads, build %.3f ms, render %.3f s, %.1f M rays (camera %.1f M, bounce %.1f M, shadow %.1f M)\n", s->n_quads,
+           build * 1e3, render, rays * 1e-6, s->camera_rays * 1e-6, s->bounce_rays * 1e-6, s->shadow_rays * 1e-6);
     return 0;
   }
   if (argc > 2 && argv[2][0]) rt_renderer_export_obj(r, argv[2], &d);
