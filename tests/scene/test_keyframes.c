@@ -1,6 +1,7 @@
 /* test_keyframes.c — keyframe channels and timelines as loaded: sorted by time, one key per time
  * (the later one in file order wins, with a warning at each replacing key), SCN_MAX_KEYFRAMES
- * keys load, one more is SCN_E_LIMIT naming file and JSON path, timelines sorted stably. */
+ * keys load, one more is SCN_E_LIMIT naming file and JSON path, timelines sorted stably, duplicate
+ * bone keys (the last wins) resolved in one pass. */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -183,6 +184,43 @@ static void test_timeline(mr_arena *a, mol_symtab *s) {
   mr_diags_fini(&d);
 }
 
+/* Duplicate bone keys: the last one (case-insensitively) wins, in one pass over many bones. */
+static void test_bones(mr_arena *a, mol_symtab *s) {
+  mr_diags d;
+  mr_diags_init(&d);
+  const char *text = "{\"animations\": {\"animation.t.b\": {\"bones\": {\n"
+                     "  \"Head\": {\"rotation\": [1, 0, 0]}, \"body\": {\"rotation\": [2, 0, 0]},\n"
+                     "  \"head\": {\"rotation\": [3, 0, 0]}\n}}}}";
+  loaded r = load(text, &d, a, s);
+  CHECK_INT(r.n, 1);
+  if (r.n == 1) {
+    CHECK_INT(r.anims[0]->n_bones, 2);
+    if (r.anims[0]->n_bones == 2) { /* in file order of the kept keys */
+      CHECK_STR(r.anims[0]->bones[0].bone, "body");
+      CHECK_STR(r.anims[0]->bones[1].bone, "head");
+      CHECK(r.anims[0]->bones[1].channels[SCN_ROTATION].keys[0].post[0].value == 3.0f);
+    }
+  }
+  CHECK_INT(d.n_warnings, 1); /* the JSON reader's duplicate-key warning (E1005) */
+  mr_diags_clear(&d);
+  /* 20000 bones and the same 20000 again: 20000 kept, each with its second value */
+  buf b = {malloc(1 << 16), 0, 1 << 16};
+  put(&b, "{\"animations\": {\"animation.t.many\": {\"bones\": {");
+  for (int i = 0; i < 40000; i++) put(&b, "%s\"b%d\": {\"rotation\": [%d, 0, 0]}", i ? "," : "", i % 20000, i);
+  put(&b, "}}}}");
+  r = load(b.s, &d, a, s);
+  free(b.s);
+  CHECK_INT(r.n, 1);
+  if (r.n == 1) {
+    CHECK_INT(r.anims[0]->n_bones, 20000);
+    int bad = 0;
+    for (int i = 0; i < r.anims[0]->n_bones; i++)
+      if (r.anims[0]->bones[i].channels[SCN_ROTATION].keys[0].post[0].value != (float)(20000 + i)) bad++;
+    CHECK_INT(bad, 0);
+  }
+  mr_diags_fini(&d);
+}
+
 int main(void) {
   mr_arena a;
   mr_arena_init(&a, 0);
@@ -190,6 +228,7 @@ int main(void) {
   test_small(&a, s);
   test_limit(&a, s);
   test_timeline(&a, s);
+  test_bones(&a, s);
   mol_symtab_destroy(s);
   mr_arena_fini(&a);
   return check_summary("scene.keyframes");
