@@ -1,6 +1,7 @@
 /* animation.c — animations (§4.1–4.2) and animation controllers (§5) read into immutable data:
  * every channel value form, sorted unique keys, pre/post resolved, Molang compiled once with
  * constants folded to floats. Controllers: states, ordered transitions, blends, variables. */
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -403,14 +404,35 @@ static scn_curve_point *read_curve(scn_load *L, const cJSON *o, int *n) {
   return pts;
 }
 
-static int find_state(const cJSON *states, const char *name) {
+/* The states of one controller by name (case-insensitive; a repeated name: the last one, as
+ * scn_json_get). A map, not a scan per transition: 20000 states took 1.5 s. */
+typedef struct state_index {
+  const cJSON *states;
+  scn_map map; /* name -> index + 1 */
+  bool ok;     /* false (out of memory): scan */
+} state_index;
+
+static void state_index_init(state_index *x, const cJSON *states) {
+  x->states = states;
+  scn_map_init(&x->map);
+  x->ok = true;
+  intptr_t i = 0;
+  for (const cJSON *s = states->child; s && x->ok; s = s->next, i++)
+    if (!scn_map_put(&x->map, s->string, (void *)(i + 1)) && !scn_map_find(&x->map, s->string)) x->ok = false;
+}
+
+static int find_state(const state_index *x, const char *name) {
+  if (x->ok) {
+    void **v = scn_map_find(&x->map, name);
+    return v ? (int)((intptr_t)*v - 1) : -1;
+  }
   int i = 0, found = -1;
-  for (const cJSON *s = states->child; s; s = s->next, i++)
+  for (const cJSON *s = x->states->child; s; s = s->next, i++)
     if (scn_json_key_eq(s->string, name)) found = i;
   return found;
 }
 
-static void read_state(scn_load *L, const cJSON *sj, const cJSON *states, scn_state *st) {
+static void read_state(scn_load *L, const cJSON *sj, const state_index *states, scn_state *st) {
   st->name = mr_arena_strdup(L->arena, sj->string);
   if (!cJSON_IsObject(sj)) {
     SCN_DIAG(L, MR_ERROR, SCN_E_TYPE, sj, "expected a state object, found %s", scn_json_type_name(sj));
@@ -529,19 +551,22 @@ static bool read_controller(scn_load *L, const cJSON *cj, scn_controller *c) {
   int n = cJSON_GetArraySize(states);
   c->states = MR_ARENA_NEW(L->arena, scn_state, n);
   if (!c->states) return false;
-  for (const cJSON *s = states->child; s; s = s->next) read_state(L, s, states, &c->states[c->n_states++]);
+  state_index index;
+  state_index_init(&index, states);
+  for (const cJSON *s = states->child; s; s = s->next) read_state(L, s, &index, &c->states[c->n_states++]);
   const cJSON *init = scn_json_get(cj, "initial_state");
   const char *iname = NULL;
   if (init && scn_json_string(L->doc, L->diags, init, &iname)) {
-    c->initial_state = find_state(states, iname);
+    c->initial_state = find_state(&index, iname);
     if (c->initial_state < 0) {
       SCN_DIAG(L, MR_ERROR, SCN_E_MISSING_STATE, init, "initial_state \"%s\" is not a state of this controller", iname);
       c->initial_state = 0;
     }
   } else {
-    int d = find_state(states, "default");
+    int d = find_state(&index, "default");
     c->initial_state = d >= 0 ? d : 0;
   }
+  scn_map_fini(&index.map);
   return true;
 }
 

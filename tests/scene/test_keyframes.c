@@ -1,7 +1,7 @@
 /* test_keyframes.c — keyframe channels and timelines as loaded: sorted by time, one key per time
  * (the later one in file order wins, with a warning at each replacing key), SCN_MAX_KEYFRAMES
  * keys load, one more is SCN_E_LIMIT naming file and JSON path, timelines sorted stably, duplicate
- * bone keys (the last wins) resolved in one pass. */
+ * bone keys (the last wins) resolved in one pass, controller states found by name through a map. */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -221,6 +221,35 @@ static void test_bones(mr_arena *a, mol_symtab *s) {
   mr_diags_fini(&d);
 }
 
+/* Controller states by name: case-insensitive, a repeated name means the last state of that name
+ * (as scn_json_get), the default initial state is "default". */
+static void test_states(mr_arena *a, mol_symtab *s) {
+  mr_diags d;
+  mr_diags_init(&d);
+  const char *text = "{\"animation_controllers\": {\"controller.animation.t\": {\"states\": {\n"
+                     "  \"Default\": {\"transitions\": [{\"walk\": \"q.a\"}, {\"nowhere\": \"1\"}]},\n"
+                     "  \"WALK\": {},\n"
+                     "  \"walk\": {\"transitions\": [{\"DEFAULT\": \"q.b\"}]}\n}}}}";
+  scn_json *j = scn_json_parse("c.json", text, strlen(text), &d);
+  CHECK(j != NULL);
+  if (!j) return;
+  scn_load L = {a, s, &d, j, "c.json", "c.json", 0};
+  int n = 0;
+  scn_controller **c = scn_controllers_read(&L, scn_json_root(j), &n);
+  scn_json_destroy(j);
+  CHECK_INT(n, 1);
+  if (n == 1) {
+    CHECK_INT(c[0]->n_states, 3);
+    CHECK_INT(c[0]->initial_state, 0);
+    CHECK_INT(c[0]->states[0].n_transitions, 1);
+    if (c[0]->states[0].n_transitions == 1) CHECK_INT(c[0]->states[0].transitions[0].target, 2);
+    if (c[0]->states[2].n_transitions == 1) CHECK_INT(c[0]->states[2].transitions[0].target, 0);
+  }
+  CHECK_INT(d.n_errors, 1); /* the transition to "nowhere" */
+  if (d.count >= 1) CHECK_INT(d.items[d.count - 1].code, SCN_E_MISSING_STATE);
+  mr_diags_fini(&d);
+}
+
 int main(void) {
   mr_arena a;
   mr_arena_init(&a, 0);
@@ -229,6 +258,7 @@ int main(void) {
   test_limit(&a, s);
   test_timeline(&a, s);
   test_bones(&a, s);
+  test_states(&a, s);
   mol_symtab_destroy(s);
   mr_arena_fini(&a);
   return check_summary("scene.keyframes");
