@@ -275,7 +275,9 @@ bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
   /* the filtered quads go behind the plain ones, in build order */
   int np = s->n_plain, nf = s->n_quads - s->n_plain;
   if (!slot_reserve(s, np + nf)) return false;
-  memcpy(&s->quads[np], s->fquads, sizeof(rt_quad) * (size_t)nf);
-  memcpy(s->verts[np * 4], s->fverts, sizeof(float[4]) * 4 * (size_t)nf);
+  if (nf > 0) { /* fquads may still be NULL when no frame had filtered quads */
+    memcpy(&s->quads[np], s->fquads, sizeof(rt_quad) * (size_t)nf);
+    memcpy(s->verts[np * 4], s->fverts, sizeof(float[4]) * 4 * (size_t)nf);
+  }
   return true;
 }

@@ -152,8 +152,9 @@ typedef struct px_acc {
 } px_acc;
 
 static v3 clamp_c(v3 c, float m) {
+  if (!(m > 0)) return c; /* no firefly clamp (the default) */
   float x = v3_maxc(c);
-  return m > 0 && x > m ? v3_scale(c, m / x) : c;
+  return x > m ? v3_scale(c, m / x) : c;
 }
 
 /* Tent-filter offset for u ∈ [0, 1): rad·(√(2u) − 1) below ½, rad·(1 − √(2 − 2u)) above

@@ -183,6 +183,14 @@ bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u_in[2], v3 *w
     float z = sqrtf(rt_maxf(0, 1.0f - u[0]));
     rt_sincos_turn(u[1], &sp, &cp);
     *wi = v3_add(v3_add(v3_scale(t, r * cp), v3_scale(b, r * sp)), v3_scale(n, z));
+    if (!s->pbr) { /* Lambert: f·cos / pdf = albedo exactly, pdf = cos/π */
+      float ni = v3_dot(n, *wi);
+      if (!(ni > 0) || !(v3_dot(n, wo) > 0)) return false;
+      *pdf = ni * RT_INV_PI;
+      if (!(*pdf > 1e-8f)) return false;
+      *weight = s->albedo;
+      return true;
+    }
   }
   v3 f = rt_bsdf_eval(s, n, wo, *wi, pdf);
   if (!(*pdf > 1e-8f)) return false;
