@@ -299,20 +299,14 @@ static bool read_animation(scn_load *L, const cJSON *aj, scn_animation *a) {
         if (cJSON_IsObject(e))
           for (const cJSON *b = e->child; b; b = b->next) read_bone_anim(L, b, &a->bones[a->n_bones++], &last);
     } else if (lists[0]) {
-      /* duplicate bone keys: the last wins (§1.2; vanilla strider bristle3). A map of the last
-       * node per (case-insensitive) key, not scn_json_get per bone: 50000 bones took 16 s. */
-      scn_map lastnode;
-      scn_map_init(&lastnode);
-      bool mapped = true;
-      for (const cJSON *b = bones->child; b && mapped; b = b->next)
-        if (b->string && !scn_map_put(&lastnode, b->string, (void *)b) && !scn_map_find(&lastnode, b->string))
-          mapped = false; /* out of memory: fall back to the lookup */
+      /* duplicate bone keys: the last wins (§1.2; vanilla strider bristle3) */
+      scn_key_index last_of;
+      scn_key_index_init(&last_of, bones);
       for (const cJSON *b = bones->child; b; b = b->next) {
-        void **lastb = mapped && b->string ? scn_map_find(&lastnode, b->string) : NULL;
-        if (lastb ? *lastb != (const void *)b : scn_json_get(bones, b->string) != b) continue;
+        if (scn_key_index_get(&last_of, b->string) != b) continue;
         read_bone_anim(L, b, &a->bones[a->n_bones++], &last);
       }
-      scn_map_fini(&lastnode);
+      scn_key_index_fini(&last_of);
     }
   }
   const cJSON *tl = scn_json_get(aj, "timeline");

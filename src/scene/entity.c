@@ -97,13 +97,16 @@ static named_ref *read_map(scn_load *L, const cJSON *m, int *n, const char *what
   int cap = cJSON_GetArraySize(m);
   named_ref *r = MR_ARENA_NEW(L->arena, named_ref, cap > 0 ? cap : 1);
   if (!r) return NULL;
+  scn_key_index last_of;
+  scn_key_index_init(&last_of, m);
   for (const cJSON *c = m->child; c; c = c->next) {
     const char *v = NULL;
     if (!scn_json_string(L->doc, L->diags, c, &v)) continue;
-    if (scn_json_get(m, c->string) != c) continue; /* duplicate key: the last wins */
+    if (scn_key_index_get(&last_of, c->string) != c) continue; /* duplicate key: the last wins */
     r[*n] = (named_ref){scn_lower(L->arena, c->string), mr_arena_strdup(L->arena, v), scn_where_of(L, c)};
     (*n)++;
   }
+  scn_key_index_fini(&last_of);
   return r;
 }
 

@@ -224,26 +224,35 @@ static void load_file(scn_pack *p, int pack, kind k, const char *rel) {
   case K_MODELS: geo_set_add(p->geos, &L, root); break;
   case K_ANIMS: {
     scn_animation **a = scn_animations_read(&L, root, &n);
+    scn_key_index objs;
+    scn_key_index_init(&objs, scn_json_get(root, "animations"));
     for (int i = 0; i < n; i++) {
-      scn_where w = scn_where_of(&L, scn_json_get(scn_json_get(root, "animations"), a[i]->identifier));
+      scn_where w = scn_where_of(&L, scn_key_index_get(&objs, a[i]->identifier));
       put_slot(p, &p->anims, "animation", a[i], a[i]->identifier, pack, L.rel, &w);
     }
+    scn_key_index_fini(&objs);
     break;
   }
   case K_CTRLS: {
     scn_controller **c = scn_controllers_read(&L, root, &n);
+    scn_key_index objs;
+    scn_key_index_init(&objs, scn_json_get(root, "animation_controllers"));
     for (int i = 0; i < n; i++) {
-      scn_where w = scn_where_of(&L, scn_json_get(scn_json_get(root, "animation_controllers"), c[i]->identifier));
+      scn_where w = scn_where_of(&L, scn_key_index_get(&objs, c[i]->identifier));
       put_slot(p, &p->ctrls, "animation controller", c[i], c[i]->identifier, pack, L.rel, &w);
     }
+    scn_key_index_fini(&objs);
     break;
   }
   case K_RCS: {
     scn_render_controller **r = scn_render_controllers_read(&L, root, &n);
+    scn_key_index objs;
+    scn_key_index_init(&objs, scn_json_get(root, "render_controllers"));
     for (int i = 0; i < n; i++) {
-      scn_where w = scn_where_of(&L, scn_json_get(scn_json_get(root, "render_controllers"), r[i]->identifier));
+      scn_where w = scn_where_of(&L, scn_key_index_get(&objs, r[i]->identifier));
       put_slot(p, &p->rcs, "render controller", r[i], r[i]->identifier, pack, L.rel, &w);
     }
+    scn_key_index_fini(&objs);
     break;
   }
   default: break;

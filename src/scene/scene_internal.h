@@ -106,6 +106,19 @@ void *scn_map_put(scn_map *m, const char *key, void *val);
 /* Sorts entries by key (strcmp of the lower-case keys); indices change. */
 void scn_map_sort(scn_map *m);
 
+/* scn_json_get over every member of one object in O(1) each: the last member per key
+ * (case-insensitive). For "the last duplicate wins" loops over objects of any size, where
+ * scn_json_get per member is quadratic (50000 bones took 16 s). Falls back to scn_json_get
+ * when out of memory. */
+typedef struct scn_key_index {
+  const cJSON *obj;
+  scn_map map;
+  bool ok;
+} scn_key_index;
+void scn_key_index_init(scn_key_index *x, const cJSON *obj);
+void scn_key_index_fini(scn_key_index *x);
+const cJSON *scn_key_index_get(const scn_key_index *x, const char *key);
+
 /* ---- geometry set: drafts from files, inheritance, final models ------------------------- */
 
 typedef struct geo_set geo_set;

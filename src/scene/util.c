@@ -313,3 +313,24 @@ const mol_program **scn_statements_read(scn_load *L, const cJSON *v, int *n, boo
   free(chunks);
   return out;
 }
+
+/* ---- last member per key ------------------------------------------------------------------ */
+
+void scn_key_index_init(scn_key_index *x, const cJSON *obj) {
+  x->obj = obj;
+  scn_map_init(&x->map);
+  x->ok = true;
+  if (!cJSON_IsObject(obj)) return;
+  for (const cJSON *c = obj->child; c && x->ok; c = c->next)
+    if (c->string && !scn_map_put(&x->map, c->string, (void *)c) && !scn_map_find(&x->map, c->string))
+      x->ok = false; /* out of memory */
+}
+
+void scn_key_index_fini(scn_key_index *x) { scn_map_fini(&x->map); }
+
+const cJSON *scn_key_index_get(const scn_key_index *x, const char *key) {
+  if (!x->ok || !key) return scn_json_get(x->obj, key);
+  if (!cJSON_IsObject(x->obj)) return NULL;
+  void **v = scn_map_find(&x->map, key);
+  return v ? (const cJSON *)*v : NULL;
+}
