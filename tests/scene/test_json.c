@@ -1,6 +1,7 @@
 /* test_json.c — the Bedrock JSON reader: comments, trailing commas, BOM, positions and paths,
  * case-insensitive last-wins lookup, golden diagnostics of malformed files, the depth limit,
- * and every JSON file of the vanilla pack parsing without a syntax error. */
+ * and every JSON file of the vanilla pack parsing without a syntax error; scn_key_index (the same
+ * lookup in O(1)); positions through the line index (CRLF, BOM, far down a long file). */
 #define _GNU_SOURCE
 #include <ftw.h>
 #include <stdio.h>
@@ -9,6 +10,7 @@
 
 #include "check.h"
 #include "json.h"
+#include "scene_internal.h"
 
 static scn_json *parse(const char *text, mr_diags *d) { return scn_json_parse("t.json", text, strlen(text), d); }
 
@@ -223,7 +225,61 @@ static void test_vanilla(void) {
   mr_diags_fini(&vd);
 }
 
+static void test_key_index(void) {
+  mr_diags d;
+  mr_diags_init(&d);
+  scn_json *j = parse("{\"o\": {\"A\": 1, \"b\": 2, \"a\": 3}, \"n\": 4}", &d);
+  CHECK(j != NULL);
+  if (!j) return;
+  const cJSON *o = scn_json_get(scn_json_root(j), "o");
+  scn_key_index x;
+  scn_key_index_init(&x, o);
+  CHECK(scn_key_index_get(&x, "a") == scn_json_get(o, "a") && scn_key_index_get(&x, "a")->valuedouble == 3);
+  CHECK(scn_key_index_get(&x, "B") == scn_json_get(o, "b"));
+  CHECK(scn_key_index_get(&x, "c") == NULL);
+  scn_key_index_fini(&x);
+  scn_key_index_init(&x, scn_json_get(scn_json_root(j), "n")); /* not an object */
+  CHECK(scn_key_index_get(&x, "a") == NULL);
+  scn_key_index_fini(&x);
+  scn_json_destroy(j);
+  mr_diags_fini(&d);
+}
+
+/* Diagnostic positions come from a line index: the same line:col as a scan from the start. */
+static void test_positions(void) {
+  mr_diags d;
+  mr_diags_init(&d);
+  /* 3000 lines, the bad value on the last one, CRLF line ends and a BOM */
+  size_t cap = 3000 * 16 + 64, n = 0;
+  char *t = malloc(cap);
+  n += (size_t)snprintf(t + n, cap - n, "\xEF\xBB\xBF{\r\n");
+  for (int i = 0; i < 2998; i++) n += (size_t)snprintf(t + n, cap - n, "\"k%d\": %d,\r\n", i, i);
+  n += (size_t)snprintf(t + n, cap - n, "  \"last\": tru }");
+  scn_json *j = scn_json_parse("t.json", t, n, &d);
+  CHECK(j == NULL);
+  CHECK_INT(d.count, 1);
+  if (d.count == 1) {
+    CHECK_INT(d.items[0].line, 3000);
+    CHECK_INT(d.items[0].col, 11);
+    CHECK_STR(d.items[0].source_line, "  \"last\": tru }");
+  }
+  mr_diags_clear(&d);
+  /* a warning at the first line after the BOM: the BOM is not a column */
+  j = parse("\xEF\xBB\xBF{\"a\": 1, \"a\": 2}", &d);
+  CHECK(j != NULL);
+  if (j && d.count == 1) {
+    CHECK_INT(d.items[0].line, 1);
+    CHECK_INT(d.items[0].col, 2);
+    CHECK_STR(d.items[0].source_line, "{\"a\": 1, \"a\": 2}");
+  }
+  scn_json_destroy(j);
+  free(t);
+  mr_diags_fini(&d);
+}
+
 int main(void) {
+  test_key_index();
+  test_positions();
   test_lenient();
   test_malformed();
   test_depth();
