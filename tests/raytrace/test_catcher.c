@@ -1,0 +1,98 @@
+/* The shadow catcher's alpha against closed forms: a 2×2-block opaque plate whose underside is
+ * 1 block above the ground, lit by a uniform sky, darkens the ground point below its centre by
+ * the fraction of cosine-weighted sky it hides — the view factor of a parallel square,
+ * 4 · (1/2π)·2·(1/√2)·atan(1/√2) = 0.5541 — and a point 2 blocks outside it by the view factor
+ * of an offset rectangle; under a sun straight above, the ground below the plate is fully
+ * shadowed and the point outside not at all. Cameras look from under the plate at those
+ * points (orthographic, a few millimetres across), so every sample is a ground sample. */
+#include <stdio.h>
+
+#include "check.h"
+#include "rt_fixture.h"
+
+/* View factor from a ground point to a parallel a × b rectangle, height c, one corner above it. */
+static double vf_corner(double a, double b, double c) {
+  double A = a / c, B = b / c;
+  return (A / sqrt(1 + A * A) * atan(B / sqrt(1 + A * A)) + B / sqrt(1 + B * B) * atan(A / sqrt(1 + B * B))) /
+         (2 * M_PI);
+}
+
+/* Mean alpha of a 4×4 film looking at ground point (gx, 0, 0) from under the plate. */
+static double catcher_alpha(const scn_light *lights, int n, float gx, mr_diags *d) {
+  fx_mob *m = calloc(1, sizeof *m);
+  fx_init(m, 16, 16);
+  fx_solid_texture(&m->tex[0], 16, 16, 0.5f, 0.5f, 0.5f, 1.0f);
+  fx_bone(m, "plate", 0, 16, 0);
+  fx_box(m, -16, 16, -16, 32, 0.5f, 32, 0, 0, false); /* x, z in [−1, 1] blocks, underside at y = 1 */
+  fx_frame(m, 1);
+  m->mats[0].kind = ANIM_MAT_OPAQUE;
+  rt_options o;
+  rt_options_defaults(&o);
+  o.width = o.height = 4;
+  o.spp = 1024;
+  o.threads = 2;
+  o.seed = 11;
+  rt_renderer *r = rt_renderer_create(&o, lights, n, d);
+  double a = -1;
+  if (r) {
+    const anim_frame *fr = &m->frame;
+    CHECK(rt_renderer_begin_frame(r, &fr, 1, 0, d));
+    rt_camera cam;
+    /* from (gx + 0.6, 0.3, 0.2) down to the point: the view ray stays under the plate */
+    fx_camera(&cam, gx, 0, 0, -0.6f, -0.3f, -0.2f, 0.7f, 0.004f);
+    rt_film f;
+    rt_film_init(&f, 4, 4, 0);
+    CHECK(rt_renderer_render(r, &cam, &f, d));
+    a = 0;
+    for (int i = 0; i < 16; i++) a += f.rgba[i * 4 + 3];
+    a /= 16;
+    rt_film_fini(&f);
+    rt_renderer_destroy(r);
+  }
+  fx_free(m);
+  free(m);
+  return a;
+}
+
+int main(void) {
+  mr_diags d;
+  mr_diags_init(&d);
+  scn_light sky;
+  memset(&sky, 0, sizeof sky);
+  sky.kind = SCN_LIGHT_ENV;
+  sky.color[0] = sky.color[1] = sky.color[2] = 1;
+  sky.intensity = 1;
+  sky.env_map = ""; /* uniform */
+  scn_light sun;
+  memset(&sun, 0, sizeof sun);
+  sun.kind = SCN_LIGHT_SUN;
+  sun.color[0] = sun.color[1] = sun.color[2] = 1;
+  sun.intensity = 3;
+  sun.direction[1] = 1;
+  sun.angle_deg = 2;
+
+  double centre = 4 * vf_corner(1, 1, 1);
+  /* a point 2 blocks out along +x: the plate spans x ∈ [−3, −1] relative to it, z ∈ [−1, 1] */
+  double outside = 2 * (vf_corner(3, 1, 1) - vf_corner(1, 1, 1));
+  double a = catcher_alpha(&sky, 1, 0, &d);
+  printf("uniform sky, below the centre: alpha %.4f, view factor %.4f\n", a, centre);
+  CHECK_NEAR(a, centre, 0.02);
+  a = catcher_alpha(&sky, 1, 2, &d);
+  printf("uniform sky, 2 blocks outside: alpha %.4f, view factor %.4f\n", a, outside);
+  CHECK_NEAR(a, outside, 0.015);
+  a = catcher_alpha(&sun, 1, 0, &d);
+  printf("sun overhead, below the plate: alpha %.4f (expected 1)\n", a);
+  CHECK_NEAR(a, 1.0, 1e-3);
+  a = catcher_alpha(&sun, 1, 2, &d);
+  printf("sun overhead, 2 blocks outside: alpha %.4f (expected 0)\n", a);
+  CHECK_NEAR(a, 0.0, 1e-6);
+  /* both lights: the blocked share of the total irradiance (sky π·1, sun 3 at normal incidence) */
+  scn_light both[2] = {sky, sun};
+  a = catcher_alpha(both, 2, 0, &d);
+  double mix = (M_PI * centre + 3.0) / (M_PI + 3.0);
+  printf("sky + sun, below the centre: alpha %.4f, expected %.4f\n", a, mix);
+  CHECK_NEAR(a, mix, 0.02);
+  CHECK(d.n_errors == 0);
+  mr_diags_fini(&d);
+  return check_summary("raytrace.catcher");
+}
