@@ -186,6 +186,7 @@ typedef struct rt_env {
   float total;               /* integral weight (for pdf) */
   float rot_deg;
   float rot_c, rot_s;        /* cos, sin of this frame's rotation (rot_deg + the camera's light rotation) */
+  double upper_irradiance;   /* ∫ lum(L)·cosθ dω over the upper hemisphere (a ground point's, unoccluded) */
 } rt_env;
 
 typedef struct rt_light {

@@ -67,6 +67,18 @@ static bool env_build_cdf(rt_env *e) {
     total += row;
     e->cdf_rows[y + 1] = (float)total;
   }
+  /* the upper hemisphere's cosine-weighted integral of the (piecewise-constant) map:
+   * ∫ cosθ sinθ dθ over a row = (sin²θ1 − sin²θ0)/2, rows clipped at the horizon */
+  double up = 0;
+  for (int y = 0; y < h; y++) {
+    double t0 = M_PI * y / h, t1 = M_PI * (y + 1) / h;
+    if (t0 >= M_PI / 2) break;
+    if (t1 > M_PI / 2) t1 = M_PI / 2;
+    double rw = (sin(t1) * sin(t1) - sin(t0) * sin(t0)) / 2 * (2 * M_PI / w), row = 0;
+    for (int x = 0; x < w; x++) row += rt_maxf(lum(&e->rgb[((size_t)y * w + x) * 3]), 0);
+    up += rw * row;
+  }
+  e->upper_irradiance = up;
   for (int y = 1; y <= h; y++) e->cdf_rows[y] = total > 0 ? (float)(e->cdf_rows[y] / total) : (float)y / h;
   e->cdf_rows[h] = 1.0f;
   e->total = (float)total;

@@ -176,6 +176,12 @@ typedef struct rt_job {
   atomic_int tid;
   pthread_mutex_t lock;
   bool bare;                 /* benchmark: trace the same ray mix without shading */
+  /* shadow catcher by blocked light (catcher_setup): with only suns (caps above the horizon)
+   * and environments, the unoccluded irradiance of the ground is one number per frame */
+  bool catch_fast;
+  float catch_eu;            /* unoccluded irradiance (luminance) of a ground point */
+  v3 catch_c;                /* bounding sphere of everything that can cast a shadow */
+  float catch_r;
   bool cull;                 /* pixels outside [cx0,cx1]×[cy0,cy1] cannot see anything: skip them */
   float cx0, cx1, cy0, cy1;
   uint8_t *mask;             /* with cull: 1 = the pixel's filter footprint may meet a quad (NULL: bounds only) */
@@ -250,6 +256,91 @@ static void screen_bounds(rt_job *J) {
     }
   }
   J->mask = mask;
+}
+
+static float lum3(v3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
+/* The shadow catcher's fast form. The ground's unoccluded irradiance E_u is the same at every
+ * ground point when every light is distant (environments: their upper-hemisphere integral,
+ * unchanged by turning about Y; suns: L·Ω·cosθ·(1 + cos α)/2 for a cap above the horizon), so
+ * only the blocked part needs samples, and only toward what can block: suns in their cone,
+ * environments in the cone of the shadow casters' bounding sphere (the cosine hemisphere when
+ * the point is inside it). alpha = E_blocked / E_u, unbiased, and exactly 0 wherever no sample
+ * is blocked — as the ratio form gives, with no environment importance sampling. Off (the
+ * ratio form is used) with rect lights, a sun cap crossing the horizon, or nothing to block. */
+static void catcher_setup(rt_job *J) {
+  const rt_renderer *r = J->r;
+  J->catch_fast = false;
+  if (!r->has_ground || !r->o.shadow_catcher || !r->has_bounds) return;
+  double eu = 0;
+  for (int i = 0; i < r->n_lights; i++) {
+    const rt_light *l = &r->lights[i];
+    if (l->kind == SCN_LIGHT_ENV) {
+      eu += l->env.upper_irradiance;
+    } else if (l->kind == SCN_LIGHT_SUN) {
+      float sin_a = sqrtf(rt_maxf(0.0f, 1.0f - l->cos_max * l->cos_max));
+      if (!(l->dir_frame.y > sin_a)) return;
+      float omega = 2.0f * RT_PI * (1.0f - l->cos_max);
+      eu += (double)lum3(l->radiance) * omega * l->dir_frame.y * (1.0 + l->cos_max) * 0.5;
+    } else {
+      return;
+    }
+  }
+  if (!(eu > 0) || !isfinite(eu)) return;
+  v3 lo = v3_from(r->bmin), hi = v3_from(r->bmax);
+  J->catch_c = v3_scale(v3_add(lo, hi), 0.5f);
+  J->catch_r = 0.5f * v3_len(v3_sub(hi, lo)) * 1.0001f + 1e-4f;
+  J->catch_eu = (float)eu;
+  J->catch_fast = true;
+}
+
+static void catcher_blocked(const rt_job *J, rt_thread_stats *st, rt_sampler *s, uint32_t si, v3 p, px_acc *acc) {
+  const rt_renderer *r = J->r;
+  const v3 up = v3_make(0, 1, 0);
+  double blocked = 0;
+  rt_ctx c;
+  for (int li = 0; li < r->n_lights; li++) {
+    const rt_light *l = &r->lights[li];
+    int reps = l->kind == SCN_LIGHT_ENV ? 2 : 1;
+    for (int k = 0; k < reps; k++) {
+      float u[2];
+      rt_sampler_2d(s, u);
+      v3 wi;
+      float w; /* contribution if blocked, before the light's radiance (env) */
+      if (l->kind == SCN_LIGHT_SUN) {
+        v3 Le;
+        float pl, dist;
+        light_sample(r, li, p, u, &wi, &Le, &pl, &dist);
+        w = lum3(Le) * wi.y / pl;
+      } else {
+        v3 dc = v3_sub(J->catch_c, p);
+        float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r, sp, cp;
+        rt_sincos_turn(u[1], &sp, &cp);
+        v3 t, b;
+        if (d2 <= rr) { /* inside the sphere: cosine-weighted hemisphere */
+          v3_basis(up, &t, &b);
+          float rad = sqrtf(u[0]);
+          wi = v3_add(v3_add(v3_scale(t, rad * cp), v3_scale(b, rad * sp)), v3_scale(up, sqrtf(1.0f - u[0])));
+          w = RT_PI; /* cos / pdf */
+        } else { /* uniform in the sphere's cone */
+          float d = sqrtf(d2), cos_a = sqrtf(rt_maxf(0.0f, 1.0f - rr / d2));
+          v3 axis = v3_scale(dc, 1.0f / d);
+          float ct = 1.0f - u[0] * (1.0f - cos_a), st2 = sqrtf(rt_maxf(0.0f, 1.0f - ct * ct));
+          v3_basis(axis, &t, &b);
+          wi = v3_add(v3_add(v3_scale(t, st2 * cp), v3_scale(b, st2 * sp)), v3_scale(axis, ct));
+          w = wi.y * 2.0f * RT_PI * (1.0f - cos_a); /* cos / pdf */
+        }
+      }
+      if (!(wi.y > 0) || !(w > 0) || !isfinite(w)) continue; /* below the horizon: not in E_u */
+      ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s->pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k)));
+      st->shadow_rays++;
+      if (!occluded(r, &c, offset_origin(p, up, wi), wi, INFINITY)) continue;
+      if (l->kind == SCN_LIGHT_ENV) w *= lum3(rt_env_eval(&l->env, wi));
+      blocked += (double)w / reps;
+    }
+  }
+  acc->catch_u += J->catch_eu;
+  acc->catch_o += J->catch_eu - blocked;
 }
 
 /* A camera sample's start: its sampler (past the film dimension) and camera ray. */
@@ -349,11 +440,15 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
       sf.albedo = v3_from(o->ground_albedo);
       n = v3_make(0, 1, 0);
       if (depth == 0 && o->shadow_catcher) {
+        if (nl == 0) break;
+        acc->catch_n += 1;
+        if (J->catch_fast) {
+          catcher_blocked(J, st, &s, si, p, acc);
+          break;
+        }
         /* shadow catcher: alpha = 1 − (lit / unoccluded) of the ground, colour black. Every
          * light is sampled (environments twice): the ratio is noisy when lights are picked at
          * random, and this term covers most pixels of a typical frame */
-        if (nl == 0) break;
-        acc->catch_n += 1;
         for (int li = 0; li < nl; li++) {
           int reps = r->lights[li].kind == SCN_LIGHT_ENV ? 2 : 1;
           for (int k = 0; k < reps; k++) {
@@ -649,6 +744,7 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
   }
   J.r = r, J.cam = cam, J.film = film, J.bare = bare;
   if (!bare) screen_bounds(&J);
+  if (!bare) catcher_setup(&J);
   J.tiles_x = (r->o.width + TILE - 1) / TILE;
   J.tiles_y = (r->o.height + TILE - 1) / TILE;
   J.n_tiles = J.tiles_x * J.tiles_y;
