@@ -183,6 +183,8 @@ typedef struct rt_env {
   float *cdf_cols;           /* h·(w+1) conditional */
   int *guide_rows;           /* h: first row whose cdf interval can hold u ∈ [k/h, (k+1)/h) */
   int *guide_cols;           /* h·w: the same per row (cut-point method: O(1) expected lookups) */
+  float *row_cos;            /* h+1: cosθ of the row boundaries (1 … −1) */
+  float *pdf_cells;          /* h·w: solid-angle pdf of each cell (constant inside it) */
   float total;               /* integral weight (for pdf) */
   float rot_deg;
   float rot_c, rot_s;        /* cos, sin of this frame's rotation (rot_deg + the camera's light rotation) */

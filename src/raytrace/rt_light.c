@@ -1,5 +1,5 @@
 /* rt_light — lights: lat-long environments (HDR/EXR maps through img_read, or the built-in
- * studio sky tabulated the same way) importance-sampled by luminance·sinθ; suns with an
+ * studio sky tabulated the same way) importance-sampled by luminance × cell solid angle; suns with an
  * angular size (uniform cone); rectangular area lights (geometry in the top scene). */
 #define _GNU_SOURCE /* sincosf */
 #include <stdlib.h>
@@ -51,9 +51,14 @@ static bool env_build_cdf(rt_env *e) {
   e->cdf_rows = calloc((size_t)h + 1, sizeof(float));
   e->cdf_cols = calloc((size_t)h * (w + 1), sizeof(float));
   if (!e->cdf_rows || !e->cdf_cols) return false;
+  e->row_cos = malloc(sizeof(float) * ((size_t)h + 1));
+  e->pdf_cells = malloc(sizeof(float) * (size_t)w * h);
+  if (!e->row_cos || !e->pdf_cells) return false;
+  for (int y = 0; y <= h; y++) e->row_cos[y] = y == 0 ? 1.0f : y == h ? -1.0f : (float)cos(M_PI * y / h);
   double total = 0;
   for (int y = 0; y < h; y++) {
-    float st = sinf(RT_PI * (y + 0.5f) / h);
+    /* a cell's weight is its luminance times its exact solid angle (2π/w)·(cosθ0 − cosθ1) */
+    double st = (double)e->row_cos[y] - e->row_cos[y + 1];
     float *c = &e->cdf_cols[(size_t)y * (w + 1)];
     double row = 0;
     c[0] = 0;
@@ -81,6 +86,14 @@ static bool env_build_cdf(rt_env *e) {
   e->upper_irradiance = up;
   for (int y = 1; y <= h; y++) e->cdf_rows[y] = total > 0 ? (float)(e->cdf_rows[y] / total) : (float)y / h;
   e->cdf_rows[h] = 1.0f;
+  /* solid-angle pdf of each cell: P(cell) / Ω(cell), constant inside it */
+  for (int y = 0; y < h; y++) {
+    float py = e->cdf_rows[y + 1] - e->cdf_rows[y];
+    const float *c = &e->cdf_cols[(size_t)y * (w + 1)];
+    double omega = (2.0 * M_PI / w) * ((double)e->row_cos[y] - e->row_cos[y + 1]);
+    for (int x = 0; x < w; x++)
+      e->pdf_cells[(size_t)y * w + x] = omega > 0 ? (float)((double)py * (c[x + 1] - c[x]) / omega) : 0.0f;
+  }
   e->total = (float)total;
   e->guide_rows = malloc(sizeof(int) * (size_t)h);
   e->guide_cols = malloc(sizeof(int) * (size_t)h * w);
@@ -119,16 +132,6 @@ static void env_cell(const rt_env *e, v3 dir, int *x, int *y) {
   *y = fy >= 0 ? (fy < (float)e->h ? (int)fy : e->h - 1) : 0;
 }
 
-/* The solid-angle pdf of cell (x, y) seen along a direction with cosθ = cy. */
-static float env_cell_pdf(const rt_env *e, int x, int y, float cy) {
-  float py = e->cdf_rows[y + 1] - e->cdf_rows[y];
-  const float *c = &e->cdf_cols[(size_t)y * (e->w + 1)];
-  float px = c[x + 1] - c[x];
-  float st = sqrtf(rt_maxf(0.0f, 1.0f - cy * cy)); /* the direction's own sinθ: p(u,v) → solid angle */
-  if (st <= 1e-7f) return 0;
-  return py * px * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st);
-}
-
 v3 rt_env_eval(const rt_env *e, v3 dir) {
   int x, y;
   env_cell(e, dir, &x, &y);
@@ -139,13 +142,13 @@ v3 rt_env_eval(const rt_env *e, v3 dir) {
 float rt_env_pdf(const rt_env *e, v3 dir) {
   int x, y;
   env_cell(e, dir, &x, &y);
-  return env_cell_pdf(e, x, y, dir.y);
+  return e->pdf_cells[(size_t)y * e->w + x];
 }
 
 v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float *pdf) {
   int x, y;
   env_cell(e, dir, &x, &y);
-  if (pdf) *pdf = env_cell_pdf(e, x, y, dir.y);
+  if (pdf) *pdf = e->pdf_cells[(size_t)y * e->w + x];
   const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
   return v3_make(c[0], c[1], c[2]);
 }
@@ -158,14 +161,14 @@ v3 rt_env_sample(const rt_env *e, const float u[2], v3 *dir, float *pdf) {
   int x = cdf_find(c, &e->guide_cols[(size_t)y * e->w], e->w, u[0]);
   float fx = c[x + 1] > c[x] ? (u[0] - c[x]) / (c[x + 1] - c[x]) : 0.5f;
   fx = rt_minf(rt_maxf(fx, 0), 0.999999f), fy = rt_minf(rt_maxf(fy, 0), 0.999999f);
-  float uu = (x + fx) / e->w, vv = (y + fy) / e->h;
-  float st, ct, sp, cp;
-  rt_sincos_turn(0.5f * vv, &st, &ct); /* θ = π·vv */
-  rt_sincos_turn(uu, &sp, &cp);        /* φ = 2π·uu */
+  /* uniform in φ and in cosθ inside the cell: uniform in its solid angle */
+  float uu = (x + fx) / e->w;
+  float ct = e->row_cos[y] - fy * (e->row_cos[y] - e->row_cos[y + 1]);
+  float st = sqrtf(rt_maxf(0.0f, 1.0f - ct * ct)), sp, cp;
+  rt_sincos_turn(uu, &sp, &cp); /* φ = 2π·uu */
   v3 d = v3_make(st * sp, ct, -st * cp);
   *dir = v3_make(e->rot_c * d.x + e->rot_s * d.z, d.y, -e->rot_s * d.x + e->rot_c * d.z); /* rt_rot_y(d, rot) */
-  float p = st > 1e-7f ? (r1 - r0) * (c[x + 1] - c[x]) * (float)(e->w * e->h) / (2.0f * RT_PI * RT_PI * st) : 0;
-  *pdf = p;
+  *pdf = e->pdf_cells[(size_t)y * e->w + x];
   const float *px = &e->rgb[((size_t)y * e->w + x) * 3];
   return v3_make(px[0], px[1], px[2]);
 }
@@ -295,6 +298,8 @@ void rt_lights_destroy(rt_renderer *r) {
     free(r->lights[i].env.cdf_cols);
     free(r->lights[i].env.guide_rows);
     free(r->lights[i].env.guide_cols);
+    free(r->lights[i].env.row_cos);
+    free(r->lights[i].env.pdf_cells);
   }
   free(r->lights);
   r->lights = NULL;
