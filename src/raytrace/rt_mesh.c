@@ -135,8 +135,9 @@ static bool cut_out(rt_slot *s, const scn_texture *t, const rt_quad *q, const v3
   float thr = k == ANIM_MAT_EMISSIVE_ALPHA ? 0.5f / 255.0f : 0.5f;
   int w = t->image.width, h = t->image.height;
   int x0 = q->tex_min[0], y0 = q->tex_min[1];
-  int nx = q->tex_max[0] - x0 + 1, ny = q->tex_max[1] - y0 + 1;
-  if (nx < 1 || ny < 1 || nx > RT_CUT_MAX_SIDE || ny > RT_CUT_MAX_SIDE || nx > w || ny > h) return false;
+  int64_t nx64 = (int64_t)q->tex_max[0] - x0 + 1, ny64 = (int64_t)q->tex_max[1] - y0 + 1; /* saturated UVs: ±2^30 */
+  if (nx64 < 1 || ny64 < 1 || nx64 > RT_CUT_MAX_SIDE || ny64 > RT_CUT_MAX_SIDE || nx64 > w || ny64 > h) return false;
+  int nx = (int)nx64, ny = (int)ny64;
   /* the face's UV map: uv(a, b) = uv0 + a·e1 + b·e2, inverted for the rectangles' corners */
   float e1u = q->uv[1][0] - q->uv[0][0], e1v = q->uv[1][1] - q->uv[0][1];
   float e2u = q->uv[3][0] - q->uv[0][0], e2v = q->uv[3][1] - q->uv[0][1];
