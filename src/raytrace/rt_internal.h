@@ -170,6 +170,7 @@ typedef struct rt_slot {
   int fcap;
   int n_quads, n_plain;
   int built_quads, built_plain; /* topology of the last commit, for refit */
+  bool refit_last;           /* the last commit refitted */
   const anim_frame *frame;
   struct rt_renderer *r;
   int index;

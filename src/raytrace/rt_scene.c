@@ -3,6 +3,7 @@
  * quads, one instance per further entity), entity geometry rebuilt (LOW quality) or refit
  * every frame, and the filter
  * function that gives alpha test, stochastic blend and one-sided planes to every ray kind. */
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -294,6 +295,31 @@ void rt_renderer_destroy(rt_renderer *r) {
   free(r);
 }
 
+/* The parallel part of a frame's rebuild: mesh and own scene of every instanced entity. */
+typedef struct build_job {
+  rt_renderer *r;
+  const anim_frame *const *entities;
+  int n;
+  atomic_int next;
+  atomic_int failed;
+} build_job;
+
+static void *build_worker(void *arg) {
+  build_job *B = arg;
+  for (;;) {
+    int i = atomic_fetch_add(&B->next, 1);
+    if (i >= B->n) break;
+    rt_slot *s = &B->r->slots[i];
+    if (!B->entities[i]) continue;
+    if (!rt_mesh_build(s, B->entities[i])) {
+      atomic_store(&B->failed, 1);
+      continue;
+    }
+    slot_commit(s, &s->refit_last);
+  }
+  return NULL;
+}
+
 bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, int n, int frame, mr_diags *diags) {
   double t0 = now_s();
   r->diags = diags;
@@ -323,6 +349,25 @@ bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, 
   bool all_refit = n > 0;
   int nq = 0;
   r->has_bounds = false;
+  /* instanced entities (slots 1…) build their meshes and own scenes on all threads; what
+   * touches the top scene (slot 0's geometry, enabling instances) stays on this thread */
+  build_job B;
+  memset(&B, 0, sizeof B);
+  B.r = r, B.entities = entities, B.n = n;
+  atomic_init(&B.next, 1);
+  atomic_init(&B.failed, 0);
+  int nt = n >= 8 ? (r->threads < n - 1 ? r->threads : n - 1) : 1;
+  pthread_t th[64];
+  int started = 0;
+  for (int t = 1; t < nt && t < 64; t++)
+    if (pthread_create(&th[t], NULL, build_worker, &B) == 0) started = t;
+    else break;
+  build_worker(&B);
+  for (int t = 1; t <= started; t++) pthread_join(th[t], NULL);
+  if (atomic_load(&B.failed)) {
+    mr_error(diags, RT_E_EMBREE, NULL, "out of memory building the posed mesh");
+    return false;
+  }
   for (int i = 0; i < r->n_slots; i++) {
     rt_slot *s = &r->slots[i];
     if (i >= n || !entities[i]) {
@@ -330,13 +375,14 @@ bool rt_renderer_begin_frame(rt_renderer *r, const anim_frame *const *entities, 
       s->n_quads = 0;
       continue;
     }
-    if (!rt_mesh_build(s, entities[i])) {
-      mr_error(diags, RT_E_EMBREE, NULL, "out of memory building the posed mesh");
-      return false;
+    if (i == 0) {
+      if (!rt_mesh_build(s, entities[i])) {
+        mr_error(diags, RT_E_EMBREE, NULL, "out of memory building the posed mesh");
+        return false;
+      }
+      slot_commit(s, &s->refit_last);
     }
-    bool refit = false;
-    slot_commit(s, &refit);
-    all_refit = all_refit && refit;
+    all_refit = all_refit && s->refit_last;
     nq += s->n_quads;
     slot_show(s, s->n_quads > 0);
     for (int v = 0; v < s->n_quads * 4; v++)

@@ -1,6 +1,8 @@
 /* Determinism: the same frame rendered with 1, 2 and 3 threads gives byte-identical films and
  * EXR files; frame 7 rendered alone (fresh renderer, fresh BVH) equals frame 7 of a sequence
- * 0..7 (refit BVH, warm buffers); a different seed changes the image (so the test can fail). */
+ * 0..7 (refit BVH, warm buffers); a different seed changes the image (so the test can fail).
+ * A 12-mob crowd (its meshes and entity scenes built on all threads) is byte-identical for 1, 2
+ * and 3 threads too. */
 #include <stdio.h>
 #include <unistd.h>
 
@@ -144,6 +146,64 @@ int main(void) {
     CHECK(img2[0] && img2[1]);
     if (img2[0] && img2[1]) CHECK(memcmp(img2[0], img2[1], sizeof(float) * 4 * 64 * 48) == 0);
     free(img2[0]), free(img2[1]);
+    CHECK_INT(d.n_errors, 0);
+    mr_diags_fini(&d);
+  }
+  /* a crowd: 12 copies, each posed and placed differently, rebuilt in parallel */
+  {
+    enum { NC = 12 };
+    fx_mob *crowd = calloc(NC, sizeof *crowd);
+    const anim_frame *cf[NC];
+    for (int i = 0; i < NC; i++) {
+      fx_init(&crowd[i], 64, 64);
+      fx_coord_texture(&crowd[i].tex[0], 64, 64, 0.5f);
+      for (int k = 0; k < 64 * 64; k += 7) crowd[i].tex[0].image.rgba[k * 4 + 3] = 0;
+      fx_bone(&crowd[i], "body", 0, 0, 0);
+      fx_box(&crowd[i], -4, 0, -4, 8, 8, 8, 0, 0, false);
+      fx_bone(&crowd[i], "head", 0, 8, -4);
+      fx_box(&crowd[i], -3, 8, -8, 6, 6, 6, 0, 16, true);
+      pose(&crowd[i], i);
+      fx_place(&crowd[i], (float)(i % 4) * 1.2f - 1.8f, 0, (float)(i / 4) * 1.2f - 1.2f, (float)(i * 41 % 360));
+      cf[i] = &crowd[i].frame;
+    }
+    float *ci[3] = {0};
+    mr_diags d;
+    mr_diags_init(&d);
+    for (int t = 0; t < 3; t++) {
+      rt_options o;
+      rt_options_defaults(&o);
+      o.width = o.height = S, o.spp = 4, o.threads = t + 1;
+      rt_renderer *r = rt_renderer_create(&o, NULL, 0, &d);
+      rt_film film;
+      rt_film_init(&film, S, S, 0);
+      float lo[3], hi[3];
+      scn_camera cd;
+      memset(&cd, 0, sizeof cd);
+      cd.auto_frame = true, cd.margin = 0.05f, cd.fov_deg = 30, cd.elevation_deg = 35, cd.azimuth_deg = 20;
+      rt_camera cam;
+      for (int f = 0; r && f < 2; f++) /* the second frame rebuilds warm slots */
+        if (rt_renderer_begin_frame(r, cf, NC, f, &d) && rt_renderer_bounds(r, lo, hi)) {
+          rt_camera_setup(&cd, 0, lo, hi, 1.0f, &cam);
+          if (f == 1 && rt_renderer_render(r, &cam, &film, &d)) {
+            CHECK_INT(rt_renderer_stats(r)->n_entities, NC);
+            ci[t] = malloc(sizeof(float) * 4 * S * S);
+            memcpy(ci[t], film.rgba, sizeof(float) * 4 * S * S);
+          }
+        }
+      rt_film_fini(&film);
+      rt_renderer_destroy(r);
+    }
+    CHECK(ci[0] && ci[1] && ci[2]);
+    if (ci[0] && ci[1] && ci[2]) {
+      CHECK(memcmp(ci[0], ci[1], sizeof(float) * 4 * S * S) == 0);
+      CHECK(memcmp(ci[0], ci[2], sizeof(float) * 4 * S * S) == 0);
+      double cov = 0;
+      for (int k = 0; k < S * S; k++) cov += ci[0][k * 4 + 3];
+      CHECK(cov > 0.05 * S * S); /* the crowd is in the picture */
+    }
+    for (int t = 0; t < 3; t++) free(ci[t]);
+    for (int i = 0; i < NC; i++) fx_free(&crowd[i]);
+    free(crowd);
     CHECK_INT(d.n_errors, 0);
     mr_diags_fini(&d);
   }
