@@ -31,8 +31,15 @@ bool rt_film_write(const rt_film *f, const char *path, int frame, float time, in
       return false;
     }
     for (size_t i = 0; i < n; i++) {
-      float a = f->rgba[i * 4 + 3];
-      for (int k = 0; k < 3; k++) straight[i * 4 + k] = a > 0 ? f->rgba[i * 4 + k] / a : 0;
+      /* premultiplied → straight. Where the colour exceeds the coverage (light from additive
+       * layers — glows, beams, the charged creeper's armour — over the transparent background,
+       * or overbright partial edges) straight alpha cannot hold it: c / a blows up to white.
+       * Such pixels get alpha max(a, min(1, max(c))), so they keep their colour and show as
+       * a glow when composited (the EXR keeps the exact premultiplied values). */
+      const float *c = &f->rgba[i * 4];
+      float a = c[3], m = rt_maxf(c[0], rt_maxf(c[1], c[2]));
+      if (m > a) a = m < 1.0f ? m : (a > 1.0f ? a : 1.0f);
+      for (int k = 0; k < 3; k++) straight[i * 4 + k] = a > 0 ? c[k] / a : 0;
       straight[i * 4 + 3] = a;
     }
     static const char *const rgba[] = {"R", "G", "B", "A"};

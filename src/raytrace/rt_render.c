@@ -401,21 +401,26 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
   int nl = r->n_lights;
   float sel = nl > 0 ? 1.0f / nl : 0;
   rt_ctx c;
+  /* primary: still on the camera ray (additive layers let it through without a bounce), so a
+   * hit gives coverage, a miss shows the background, the ground is the shadow catcher */
+  bool primary = true, use_first = true;
+  int passes = 0; /* additive layers crossed: they use no path depth */
   for (int depth = 0;; depth++) {
     rt_hit h;
-    if (depth == 0) {
+    if (use_first) {
       h = *first;
+      use_first = false;
     } else {
-      ctx_init(&c, r, RT_RAY_BOUNCE, rt_hash_combine(s.pixel_seed ^ si, (uint32_t)depth));
+      ctx_init(&c, r, RT_RAY_BOUNCE, rt_hash_combine(s.pixel_seed ^ si, (uint32_t)depth + 0x100u * (uint32_t)passes));
       trace(r, &c, org, dir, tnear, &h);
       st->bounce_rays++;
     }
     tnear = 0;
     if (h.what == 0) {
-      if (depth == 0) {
+      if (primary) {
         if (o->background_visible) L = escaped(r, dir, 0, sel);
       } else {
-        L = v3_add(L, clamp_c(v3_mul(beta, escaped(r, dir, prev_pdf, sel)), depth >= 1 ? o->clamp : 0));
+        L = v3_add(L, clamp_c(v3_mul(beta, escaped(r, dir, prev_pdf, sel)), o->clamp));
       }
       break;
     }
@@ -424,13 +429,13 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
       const rt_light *l = &r->lights[h.light];
       if (v3_dot(dir, l->n) < 0) {
         float w = 1.0f;
-        if (depth > 0 && prev_pdf > 0) {
+        if (!primary && prev_pdf > 0) {
           float cl = -v3_dot(dir, l->n);
           w = mis(prev_pdf, sel * h.t * h.t / (l->area * cl));
         }
         L = v3_add(L, v3_mul(beta, v3_scale(l->radiance, w)));
       }
-      if (depth == 0) cov = 1;
+      if (primary) cov = 1;
       break;
     }
     rt_surface sf;
@@ -439,7 +444,7 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
       memset(&sf, 0, sizeof sf);
       sf.albedo = v3_from(o->ground_albedo);
       n = v3_make(0, 1, 0);
-      if (depth == 0 && o->shadow_catcher) {
+      if (primary && o->shadow_catcher) {
         if (nl == 0) break;
         acc->catch_n += 1;
         if (J->catch_fast) {
@@ -470,18 +475,20 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
     } else {
       rt_surface_eval(h.slot, h.quad, h.u, h.v, &sf);
       n = sf.n;
-      if (sf.additive) {
-        L = v3_add(L, v3_mul(beta, sf.emission));
+      if (sf.additive) { /* adds its light and lets the ray through, at the same depth */
+        L = v3_add(L, primary ? v3_mul(beta, sf.emission) : clamp_c(v3_mul(beta, sf.emission), o->clamp));
         org = p;
         tnear = 1e-4f;
-        if (depth >= o->max_depth + 8) break;
-        continue; /* additive surfaces let the ray through */
+        if (++passes > 16) break;
+        depth--;
+        continue;
       }
-      if (depth == 0) cov = 1;
-      L = v3_add(L, clamp_c(v3_mul(beta, sf.emission), depth >= 1 ? o->clamp : 0));
+      if (primary) cov = 1;
+      L = v3_add(L, primary ? v3_mul(beta, sf.emission) : clamp_c(v3_mul(beta, sf.emission), o->clamp));
       if (sf.unlit) break;
     }
-    if (h.what == 2 && depth == 0) cov = 1;
+    if (h.what == 2 && primary) cov = 1;
+    primary = false;
     v3 wo = v3_scale(dir, -1.0f);
     if (v3_dot(n, wo) < 0) n = v3_scale(n, -1.0f);
     if (depth + 1 > o->max_depth) break;
@@ -577,7 +584,7 @@ static void game_pixel(const rt_renderer *r, const rt_camera *cam, int px, int p
     float lm = L->light_multiplier > 0 ? L->light_multiplier : 1.0f;
     float shade = face_shade(n) * lm;
     v3 col;
-    if (sf.unlit) col = sf.base;
+    if (sf.unlit) col = v3_scale(sf.base, lm); /* L = 1 × light_color_multiplier */
     else if (h.quad->kind == ANIM_MAT_EMISSIVE || h.quad->kind == ANIM_MAT_EMISSIVE_ALPHA)
       col = v3_scale(sf.base, 1.0f + (shade - 1.0f) * sf.emissive_mix);
     else col = v3_scale(sf.base, shade);

@@ -93,13 +93,15 @@ void rt_surface_eval(const rt_slot *s, const rt_quad *q, float bu, float bv, rt_
   if (oa > 0) rgb = v3_add(v3_scale(rgb, 1.0f - oa), v3_scale(v3_make(L->overlay[0], L->overlay[1], L->overlay[2]), oa));
   float lm = L->light_multiplier > 0 ? L->light_multiplier : 1.0f;
   out->base = rgb;
+  /* §9: ignore_lighting ⇒ L = 1, and light_color_multiplier scales L — so it scales what
+   * unlit and additive layers emit too (charged creeper armour 0.5, breeze wind 1.6–1.8) */
   if (q->kind == ANIM_MAT_ADDITIVE) { /* unlit by nature, with or without ignore_lighting */
     out->additive = true;
-    out->emission = v3_scale(rgb, a);
+    out->emission = v3_scale(rgb, a * lm);
     out->albedo = v3_make(0, 0, 0);
   } else if (L->ignore_lighting) {
     out->unlit = true;
-    out->emission = rgb;
+    out->emission = v3_scale(rgb, lm);
     out->albedo = v3_make(0, 0, 0);
   } else if (q->kind == ANIM_MAT_EMISSIVE || q->kind == ANIM_MAT_EMISSIVE_ALPHA) {
     /* rgb · mix(1, L, a): the (1 − a) part glows */
