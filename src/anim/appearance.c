@@ -258,6 +258,26 @@ static void layer_bones_rules(anim_instance *I, mr_arena *arena, anim_layer *L, 
   }
 }
 
+/* Appends the default layer: the entity's primary geometry, its "default" (or first) texture
+ * and default material, every bone visible. False only when out of memory. */
+static bool default_layer(anim_instance *I, mr_arena *arena, anim_frame *out, const float ms[3], int *posed_slot) {
+  const scn_entity *E = I->entity;
+  anim_layer *L = &out->layers[out->n_layers];
+  memset(L, 0, sizeof *L);
+  layer_defaults(L);
+  L->geometry = I->primary_geo >= 0 ? E->geometries[I->primary_geo].model : NULL;
+  if (!L->geometry) return true;
+  const scn_texture *t = anim_entity_texture(E, "default");
+  if (!t && E->n_textures > 0) t = E->textures[0].texture;
+  if (t) L->textures[L->n_textures++] = t;
+  L->materials = MR_ARENA_NEW(arena, anim_material, 1);
+  if (!L->materials || !layer_pose(I, arena, L, ms, posed_slot)) return false;
+  memcpy(L->model_scale, ms, sizeof L->model_scale);
+  layer_bones_rules(I, arena, L, NULL, 1, -1);
+  out->n_layers++;
+  return true;
+}
+
 bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const float ms[3]) {
   const scn_entity *E = I->entity;
   int n_rc = E->n_render_controllers;
@@ -267,31 +287,23 @@ bool anim_appearance(anim_instance *I, mr_arena *arena, anim_frame *out, const f
   I->ev.ctrl_node = -1;
   I->ev.anim_time = 0.0f;
   bool hurt = I->hurt, fire = I->on_fire;
-  if (n_rc == 0) { /* no render controller: the default resources, one layer */
-    anim_layer *L = &out->layers[0];
-    memset(L, 0, sizeof *L);
-    layer_defaults(L);
-    L->geometry = I->primary_geo >= 0 ? E->geometries[I->primary_geo].model : NULL;
-    if (!L->geometry) return true;
-    const scn_texture *t = anim_entity_texture(E, "default");
-    if (!t && E->n_textures > 0) t = E->textures[0].texture;
-    if (t) L->textures[L->n_textures++] = t;
-    L->materials = MR_ARENA_NEW(arena, anim_material, 1);
-    if (!L->materials || !layer_pose(I, arena, L, ms, &posed_slot)) return false;
-    memcpy(L->model_scale, ms, sizeof L->model_scale);
-    layer_bones_rules(I, arena, L, NULL, 1, -1);
-    out->n_layers = 1;
-    return true;
-  }
+  if (n_rc == 0) /* no render controller: the default resources, one layer */
+    return default_layer(I, arena, out, ms, &posed_slot);
   for (int r = 0; r < n_rc; r++) {
     const scn_rc_ref *ref = &E->render_controllers[r];
     const scn_render_controller *rc = ref->rc;
-    if (!rc) continue;
-    I->mctx.arrays = rc->arrays;
-    I->mctx.n_arrays = rc->n_arrays;
+    I->mctx.arrays = rc ? rc->arrays : NULL;
+    I->mctx.n_arrays = rc ? rc->n_arrays : 0;
     if (ref->condition) {
       float c = anim_eval_num(I, ref->condition, 0.0f);
       if (!(c != 0.0f) || !isfinite(c)) continue;
+    }
+    if (!rc) { /* named but defined by no pack (warned at load, E3302): draw what the default
+                * controller would — default geometry, texture and material — rather than nothing */
+      I->mctx.arrays = NULL;
+      I->mctx.n_arrays = 0;
+      if (!default_layer(I, arena, out, ms, &posed_slot)) return false;
+      continue;
     }
     anim_layer *L = &out->layers[out->n_layers];
     memset(L, 0, sizeof *L);

@@ -115,7 +115,8 @@ static void describe(scn_pack *p, const scn_entity *e, cli_ctx *ctx) {
   printf("  render controllers (%d):\n", e->n_render_controllers);
   for (int i = 0; i < e->n_render_controllers; i++) {
     const scn_rc_ref *r = &e->render_controllers[i];
-    printf("    %s (%s)", r->rc->identifier, r->rc->file);
+    if (r->rc) printf("    %s (%s)", r->rc->identifier, r->rc->file);
+    else printf("    %s (not defined by any pack: drawn as the default layer)", r->id ? r->id : "?");
     if (r->condition) printf("  if %s", mol_program_source(r->condition));
     printf("\n");
   }

@@ -604,7 +604,22 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
       rc = MR_EXIT_INTERNAL;
       goto done;
     }
-    if (!rt_renderer_bounds(r, bmin, bmax)) mr_warning(d, RT_W_EMPTY, NULL, "frame %d: nothing visible to frame", ref);
+    if (!rt_renderer_bounds(r, bmin, bmax)) {
+      /* the usual cause: scaleX/Y/Z scripts that multiply by an input defaulting to 0
+       * (the slime's query.variant), so say which entity has a zero model scale */
+      const char *zero = NULL;
+      for (int i = 0; i < n_ents && !zero; i++)
+        for (int l = 0; l < af[i].n_layers && !zero; l++) {
+          const float *ms = af[i].layers[l].model_scale;
+          if (ms[0] == 0 || ms[1] == 0 || ms[2] == 0) zero = ents[i].identifier;
+        }
+      if (zero)
+        mr_warning(d, RT_W_EMPTY, NULL,
+                   "frame %d: nothing visible to frame: %s has model scale 0 (its scaleX/scaleY/scaleZ scripts read "
+                   "inputs that default to 0, such as query.variant; give them with --set)",
+                   ref, zero);
+      else mr_warning(d, RT_W_EMPTY, NULL, "frame %d: nothing visible to frame", ref);
+    }
   }
 
   /* 8. frames */

@@ -356,12 +356,13 @@ scn_entity *scn_entity_resolve(scn_entity_draft *d, const scn_resolver *r) {
   e->render_controllers = MR_ARENA_NEW(a, scn_rc_ref, d->n_rcs > 0 ? d->n_rcs : 1);
   for (int i = 0; i < d->n_rcs && e->render_controllers; i++) {
     const scn_render_controller *rc = r->render_controller(r->user, d->rcs[i].id);
-    if (!rc) {
+    if (!rc)
       scn_diag_where(r->diags, MR_WARNING, SCN_W_MISSING_RC, &d->rcs[i].where,
-                     "%s: render controller \"%s\" is not defined by any pack", e->identifier, d->rcs[i].id);
-      continue;
-    }
-    e->render_controllers[e->n_render_controllers++] = (scn_rc_ref){rc, d->rcs[i].cond};
+                     "%s: render controller \"%s\" is not defined by any pack; its layer is drawn with the "
+                     "entity's default geometry, texture and material",
+                     e->identifier, d->rcs[i].id);
+    e->render_controllers[e->n_render_controllers++] =
+        (scn_rc_ref){rc, d->rcs[i].cond, mr_arena_strdup(a, d->rcs[i].id ? d->rcs[i].id : "")};
   }
   return e;
 }

@@ -41,8 +41,10 @@ typedef struct scn_named_material {
 } scn_named_material;
 
 typedef struct scn_rc_ref {
-  const scn_render_controller *rc;
+  const scn_render_controller *rc; /* NULL: defined by no pack (warning E3302); anim draws the
+                                    * entity's default layer in its place */
   const mol_program *condition;  /* NULL = always */
+  const char *id;                /* the identifier as the client entity names it */
 } scn_rc_ref;
 
 typedef struct scn_entity {

@@ -1,6 +1,7 @@
 /* test_vanilla_poses — hand-worked bone positions of vanilla mobs whose setup animations use
  * `X − this` on positions (the rule in docs/animation.md): the wolf standing and sitting, the
- * enderman (children of body) and the parrot. Skips (77) when the vanilla pack is absent. */
+ * enderman (children of body) and the parrot; the iron golem, whose first render controller no
+ * pack defines, drawn with its default layer. Skips (77) when the vanilla pack is absent. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -173,6 +174,23 @@ static void test_attack_default(void) {
   CHECK_NEAR(with_attack - without, -0.017452, 1e-4);
 }
 
+static void test_missing_rc(void) {
+  /* a render controller that no pack defines (controller.render.iron_golem in this pack):
+   * its layer is the entity's default one, so the golem is not drawn as its cracks alone */
+  run g;
+  if (run_frame0(&g, "minecraft:iron_golem", NULL, 0)) {
+    CHECK_INT(g.fr.n_layers, 2);
+    const anim_layer *L0 = &g.fr.layers[0];
+    CHECK(L0->rc == NULL);
+    CHECK(L0->geometry && strcmp(L0->geometry->identifier, "geometry.irongolem") == 0);
+    CHECK_INT(L0->n_textures, 1);
+    const char *ref = L0->n_textures == 1 && L0->textures[0] ? L0->textures[0]->ref : "";
+    CHECK_MSG(strcmp(ref, "textures/entity/iron_golem") == 0, "default texture %s", ref);
+    CHECK(g.fr.layers[1].rc != NULL && strstr(g.fr.layers[1].rc->identifier, "cracks") != NULL);
+  }
+  run_end(&g);
+}
+
 int main(void) {
   const char *dir = MR_SHARED_DIR "/vanilla/resource_pack";
   struct stat st;
@@ -185,6 +203,7 @@ int main(void) {
     test_enderman();
     test_parrot();
     test_attack_default();
+    test_missing_rc();
     scn_pack_close(P);
   }
   mr_diags_fini(&D);
