@@ -9,6 +9,7 @@
 #include <stdint.h>
 
 #include "raytrace.h"
+#include "rt_fastmath.h"
 
 #ifndef MR_RT_VERSION
 #define MR_RT_VERSION "0.1.0"
@@ -46,6 +47,23 @@ static inline void v3_basis(v3 n, v3 *t, v3 *b) {
   float s = copysignf(1.0f, n.z), a = -1.0f / (s + n.z), c = n.x * n.y * a;
   *t = v3_make(1.0f + s * n.x * n.x * a, s * c, -s * n.x);
   *b = v3_make(c, s + n.y * n.y * a, -n.y);
+}
+
+/* Directions from a 2D sample u around a unit axis n: (sinθ, cosθ) given, φ = 2π·u1; uniform
+ * in the cone cosθ ≥ cos_max (pdf 1 / 2π(1 − cos_max)); cosine-weighted (pdf cosθ/π). */
+static inline v3 rt_dir_frame(v3 n, float st, float ct, float u1) {
+  float sp, cp;
+  rt_sincos_turn(u1, &sp, &cp);
+  v3 t, b;
+  v3_basis(n, &t, &b);
+  return v3_add(v3_add(v3_scale(t, st * cp), v3_scale(b, st * sp)), v3_scale(n, ct));
+}
+static inline v3 rt_dir_cone(v3 axis, float cos_max, const float u[2]) {
+  float ct = 1.0f - u[0] * (1.0f - cos_max);
+  return rt_dir_frame(axis, sqrtf(rt_maxf(0.0f, 1.0f - ct * ct)), ct, u[1]);
+}
+static inline v3 rt_dir_cosine(v3 n, const float u[2]) {
+  return rt_dir_frame(n, sqrtf(u[0]), sqrtf(rt_maxf(0.0f, 1.0f - u[0])), u[1]);
 }
 
 /* ---- sampler: Owen-scrambled Sobol (0,2)-sequence per dimension pair (Burley 2020) ---- */

@@ -7,7 +7,6 @@
 #include <strings.h>
 
 #include "img.h"
-#include "rt_fastmath.h"
 #include "rt_internal.h"
 
 static float lum(const float *c) { return 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]; }

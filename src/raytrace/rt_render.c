@@ -7,7 +7,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "rt_fastmath.h"
 #include "rt_shade.h"
 
 #define TILE 16
@@ -100,11 +99,7 @@ static bool light_sample(const rt_renderer *r, int li, v3 p, const float u[2], v
     return *pdf > 0;
   }
   if (L->kind == SCN_LIGHT_SUN) {
-    float ct = 1.0f - u[0] * (1.0f - L->cos_max), st = sqrtf(rt_maxf(0, 1 - ct * ct)), sp, cp;
-    rt_sincos_turn(u[1], &sp, &cp);
-    v3 axis = L->dir_frame, t, b;
-    v3_basis(axis, &t, &b);
-    *wi = v3_add(v3_add(v3_scale(t, st * cp), v3_scale(b, st * sp)), v3_scale(axis, ct));
+    *wi = rt_dir_cone(L->dir_frame, L->cos_max, u);
     *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
     *Le = L->radiance;
     *dist = INFINITY;
@@ -314,20 +309,13 @@ static void catcher_blocked(const rt_job *J, rt_thread_stats *st, rt_sampler *s,
         w = lum3(Le) * wi.y / pl;
       } else {
         v3 dc = v3_sub(J->catch_c, p);
-        float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r, sp, cp;
-        rt_sincos_turn(u[1], &sp, &cp);
-        v3 t, b;
+        float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r;
         if (d2 <= rr) { /* inside the sphere: cosine-weighted hemisphere */
-          v3_basis(up, &t, &b);
-          float rad = sqrtf(u[0]);
-          wi = v3_add(v3_add(v3_scale(t, rad * cp), v3_scale(b, rad * sp)), v3_scale(up, sqrtf(1.0f - u[0])));
+          wi = rt_dir_cosine(up, u);
           w = RT_PI; /* cos / pdf */
         } else { /* uniform in the sphere's cone */
           float d = sqrtf(d2), cos_a = sqrtf(rt_maxf(0.0f, 1.0f - rr / d2));
-          v3 axis = v3_scale(dc, 1.0f / d);
-          float ct = 1.0f - u[0] * (1.0f - cos_a), st2 = sqrtf(rt_maxf(0.0f, 1.0f - ct * ct));
-          v3_basis(axis, &t, &b);
-          wi = v3_add(v3_add(v3_scale(t, st2 * cp), v3_scale(b, st2 * sp)), v3_scale(axis, ct));
+          wi = rt_dir_cone(v3_scale(dc, 1.0f / d), cos_a, u);
           w = wi.y * 2.0f * RT_PI * (1.0f - cos_a); /* cos / pdf */
         }
       }
@@ -695,18 +683,12 @@ static void bare_tile(rt_job *J, rt_thread_stats *st, int tile) {
           float lu[2], bu[2];
           rt_sampler_2d(&s, lu);
           rt_sampler_2d(&s, bu);
-          v3 t, b;
-          v3_basis(n, &t, &b);
-          float rr = sqrtf(lu[0]), sp, cp;
-          rt_sincos_turn(lu[1], &sp, &cp);
-          v3 wl = v3_add(v3_add(v3_scale(t, rr * cp), v3_scale(b, rr * sp)), v3_scale(n, sqrtf(1 - lu[0])));
+          v3 wl = rt_dir_cosine(n, lu);
           st->shadow_rays++;
           ctx_init(&c, r, RT_RAY_SHADOW, 7);
           (void)occluded(r, &c, offset_origin(p, n, wl), wl, INFINITY);
           if (h.what == 2 && depth == 0 && r->o.shadow_catcher) break;
-          rr = sqrtf(bu[0]);
-          rt_sincos_turn(bu[1], &sp, &cp);
-          dir = v3_add(v3_add(v3_scale(t, rr * cp), v3_scale(b, rr * sp)), v3_scale(n, sqrtf(1 - bu[0])));
+          dir = rt_dir_cosine(n, bu);
           org = offset_origin(p, n, dir);
           if (depth + 1 >= r->o.rr_depth && rt_sampler_1d(&s) < 0.5f) break;
         }

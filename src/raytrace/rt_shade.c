@@ -3,7 +3,6 @@
  * texture sets, and the BSDFs (Lambert; GGX specular over Lambert when a texture set exists). */
 #include <string.h>
 
-#include "rt_fastmath.h"
 #include "rt_shade.h"
 
 void rt_quad_uv(const rt_quad *q, float bu, float bv, float uv[2]) {
@@ -164,8 +163,6 @@ v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf) {
 }
 
 bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u_in[2], v3 *wi, v3 *weight, float *pdf) {
-  v3 t, b;
-  v3_basis(n, &t, &b);
   float ps = spec_prob(s), u[2] = {u_in[0], u_in[1]};
   bool spec = false;
   if (s->pbr) { /* the lobe from u[0], then u[0] rescaled to what is left of its interval */
@@ -176,15 +173,10 @@ bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u_in[2], v3 *w
   if (spec) {
     float a = s->rough * s->rough, a2 = rt_maxf(a * a, 1e-6f);
     float cos_t = sqrtf((1.0f - u[0]) / (1.0f + (a2 - 1.0f) * u[0])), sin_t = sqrtf(rt_maxf(0, 1.0f - cos_t * cos_t));
-    float sp, cp;
-    rt_sincos_turn(u[1], &sp, &cp);
-    v3 h = v3_add(v3_add(v3_scale(t, sin_t * cp), v3_scale(b, sin_t * sp)), v3_scale(n, cos_t));
+    v3 h = rt_dir_frame(n, sin_t, cos_t, u[1]); /* the GGX half vector */
     *wi = v3_sub(v3_scale(h, 2.0f * v3_dot(wo, h)), wo);
   } else {
-    float r = sqrtf(u[0]), sp, cp;
-    float z = sqrtf(rt_maxf(0, 1.0f - u[0]));
-    rt_sincos_turn(u[1], &sp, &cp);
-    *wi = v3_add(v3_add(v3_scale(t, r * cp), v3_scale(b, r * sp)), v3_scale(n, z));
+    *wi = rt_dir_cosine(n, u);
     if (!s->pbr) { /* Lambert: f·cos / pdf = albedo exactly, pdf = cos/π */
       float ni = v3_dot(n, *wi);
       if (!(ni > 0) || !(v3_dot(n, wo) > 0)) return false;
