@@ -450,7 +450,7 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
             v3 wi, Le;
             float pl, dist;
             if (!light_sample(r, li, p, lu, &wi, &Le, &pl, &dist) || wi.y <= 0) continue;
-            float un = (0.2126f * Le.x + 0.7152f * Le.y + 0.0722f * Le.z) * wi.y / (pl * (float)reps);
+            float un = lum3(Le) * wi.y / (pl * (float)reps);
             if (!isfinite(un)) continue;
             ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s.pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k)));
             st->shadow_rays++;
