@@ -239,36 +239,54 @@ static void test_bind_pose(void) {
   CHECK_NEAR(uv[0][1] * 32, 0, 1e-5); /* (a,b)=(0,0) of up is (x0, z1): v = V */
 }
 
-/* Vanilla cat.geo.json / ocelot.geo.json (v1.8): the upright body box gets bind_pose [90,0,0] —
- * the same box ocelot_v1.0.geo.json gets from its own bind pose — and nothing else does. */
-static void test_upright_body_quirk(void) {
+/* Bind poses vanilla's 1.21.0 re-export dropped (cat, ocelot v1.8, fox, polar bear, llama, parrot,
+ * snow golem, villager_v2 brim, rabbit v1.8) come back for exactly the vanilla bone — named bone
+ * of the named geometry, first cube the vanilla box, no rotation or bind pose of its own — and
+ * for nothing else. The cat body's [90,0,0] gives the box geometry.ocelot (ocelot_v1.0.geo.json)
+ * gets from its own bind pose. */
+static void test_lost_bind_poses(void) {
   static const char *const fmt =
-      "{\"format_version\": \"1.8.0\", \"%s\": {\"texturewidth\": 64, \"textureheight\": 32, \"bones\": ["
-      "{\"name\": \"body\", \"pivot\": [0, 7, 1], \"cubes\": [{\"origin\": [-2, -1, -2], \"size\": [4, %d, %d], "
-      "\"uv\": [20, 0]}]}]}}";
+      "{\"format_version\": \"1.21.0\", \"minecraft:geometry\": [{\"description\": {\"identifier\": \"%s\", "
+      "\"texture_width\": 64, \"texture_height\": 32}, \"bones\": [{\"name\": \"%s\", \"pivot\": [0, 7, 1]%s, "
+      "\"cubes\": [{\"origin\": [%s], \"size\": [%s], \"uv\": [20, 0]}]}]}]}";
   static const struct {
-    const char *id;
-    int sy, sz;
-    bool turned;
-  } cases[] = {{"geometry.cat", 16, 6, true}, {"geometry.ocelot.v1.8", 16, 6, true},
-               {"geometry.cat", 6, 16, false}, /* already horizontal (an add-on's own cat) */
-               {"geometry.dog", 16, 6, false}};
+    const char *id, *bone, *extra, *origin, *size;
+    float rot[3]; /* expected bind pose; all 0 = none */
+  } cases[] = {
+      {"geometry.cat", "body", "", "-2, -1, -2", "4, 16, 6", {90, 0, 0}},
+      {"geometry.ocelot.v1.8", "BODY", "", "-2, -1, -2", "4, 16, 6", {90, 0, 0}},
+      {"geometry.cat", "tail2", "", "-0.5, 1, 16", "1, 8, 1", {90, 0, 0}},
+      {"geometry.fox", "tail", "", "-2, -2, 4.75", "4, 9, 5", {80, 0, 0}},
+      {"geometry.polarbear", "body", "", "-7, 14, 5", "14, 14, 11", {90, 0, 0}},
+      {"geometry.snowgolem.v1.8", "arm2", "", "1, 20, -1", "12, 2, 2", {0, 180, -57.3f}},
+      {"geometry.villager_v2", "brim", "", "-8, 16, -6", "16, 16, 1", {-90, 0, 0}},
+      {"geometry.parrot", "body", "", "-1.5, 1.5, -4.5", "3, 6, 3", {28.287f, 0, 0}},
+      {"geometry.cat", "body", "", "-2, -1, -2", "4, 6, 16", {0, 0, 0}}, /* an add-on's own, horizontal cat */
+      {"geometry.cat", "body", ", \"rotation\": [0, 10, 0]", "-2, -1, -2", "4, 16, 6", {0, 0, 0}},
+      {"geometry.cat", "body", ", \"bind_pose_rotation\": [45, 0, 0]", "-2, -1, -2", "4, 16, 6", {45, 0, 0}},
+      {"geometry.cat", "head", "", "-2, -1, -2", "4, 16, 6", {0, 0, 0}},
+      {"geometry.dog", "body", "", "-2, -1, -2", "4, 16, 6", {0, 0, 0}},
+  };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-    char text[512];
-    snprintf(text, sizeof text, fmt, cases[i].id, cases[i].sy, cases[i].sz);
+    char text[768];
+    snprintf(text, sizeof text, fmt, cases[i].id, cases[i].bone, cases[i].extra, cases[i].origin, cases[i].size);
     mr_diags_clear(&diags);
     const geo_model *m = one_model(text);
-    CHECK(m != NULL);
+    CHECK_MSG(m != NULL, "case %zu", i);
     if (!m) continue;
     const geo_bone *b = &m->bones[0];
-    CHECK_MSG(b->has_bind_pose == cases[i].turned, "%s %dx%d: bind pose %d", cases[i].id, cases[i].sy, cases[i].sz,
+    bool restored = cases[i].extra[0] == 0 && (cases[i].rot[0] != 0 || cases[i].rot[1] != 0 || cases[i].rot[2] != 0);
+    bool any = cases[i].rot[0] != 0 || cases[i].rot[1] != 0 || cases[i].rot[2] != 0;
+    CHECK_MSG(b->has_bind_pose == any, "%s %s [%s]: bind pose %d", cases[i].id, cases[i].bone, cases[i].size,
               (int)b->has_bind_pose);
-    CHECK_INT(diags.n_notes, cases[i].turned ? 1 : 0);
+    for (int k = 0; k < 3; k++)
+      CHECK_MSG(b->bind_pose_rotation[k] == cases[i].rot[k], "%s %s axis %d: %g", cases[i].id, cases[i].bone, k,
+                b->bind_pose_rotation[k]);
+    CHECK_INT(diags.n_notes, restored ? 1 : 0);
     CHECK_INT(diags.n_warnings, 0);
-    if (!cases[i].turned) continue;
-    CHECK(b->bind_pose_rotation[0] == 90 && b->bind_pose_rotation[1] == 0 && b->bind_pose_rotation[2] == 0);
+    if (restored && diags.count) CHECK_INT(diags.items[0].code, SCN_N_LOST_BIND_POSE);
+    if (i != 0) continue;
     CHECK(b->rotation[0] == 0); /* the bone frame is not turned: animations start from 0 */
-    if (diags.count) CHECK_INT(diags.items[0].code, SCN_N_UPRIGHT_BODY);
     /* the top (y 15, pivot 7) turns to the front: up face centre (0,15,1) → (0,7,−7), where the
      * head's back (z −7) is; ocelot_v1.0's body (pivot [0,12,−10], box y −7..9, z −18..−12)
      * turns to the same box y 4..10, z −7..9 */
@@ -463,7 +481,7 @@ int main(void) {
   test_per_face();
   test_rotated_cube();
   test_bind_pose();
-  test_upright_body_quirk();
+  test_lost_bind_poses();
   test_bone_chain();
   test_inheritance();
   test_malformed();
