@@ -74,7 +74,9 @@ static const char *const engine_vars[] = {
     "open_mouth", "player_arm_height", "player_x_rotation", "rail_offset.x", "rail_offset.y", "rail_offset.z",
     "rail_rotation.z", "raise_arms", "right_arm_swim_amount", "rightarmswim_amount", "shake_tail",
     "short_arm_offset_left", "short_arm_offset_right", "should_bow_head", "shulker.facingdirection",
-    "shulker.peekamount", "squid.swim_rotation", "squid.tentacle_angle", "stand_anim", "swim_amount",
+    "shulker.peekamount", "squid.swim_rotation", "squid.tentacle_angle", "stand_anim",
+    "state", /* read unassigned by cat and ocelot; parrot and creaking assign it first */
+    "swim_amount",
     "tp_melee_spear_attack_arm_rotation_x", "tp_melee_spear_attack_attachable_position_z",
     "tp_melee_spear_attack_item_rotation_x", "trim_path", "tropicalfish.base", "tropicalfish.pattern",
     "use_baby_geo", "use_blinking_animation", "use_item_interval_progress", "use_item_startup_progress",
@@ -97,8 +99,16 @@ void anim_engine_vars_init(anim_instance *I) {
     const char *nm = full + 9;
     bool eng = strncmp(nm, "historical_frame_", 17) == 0;
     if (!eng) eng = in_sorted(nm, engine_vars, sizeof engine_vars / sizeof engine_vars[0]);
-    /* gliding_speed_value divides walk swings (zombie, skeleton …): 1 when not gliding [infer] */
-    if (eng) I->vars.slots[id] = mol_num(strcmp(nm, "gliding_speed_value") == 0 ? 1.0f : 0.0f);
+    if (!eng) continue;
+    /* gliding_speed_value divides walk swings (zombie, skeleton …): 1 when not gliding [infer].
+     * state is the cat's and ocelot's movement state (their move controllers: 0 sneaking,
+     * 1 sprinting, 2 sitting, 3 walking, 4 lying down): 3, the pose of a cat standing or walking;
+     * 0 would crouch every cat (body and head 1 lower, tail held straight back). Parrot and
+     * creaking assign their own variable.state before reading it. [infer] */
+    float v = 0.0f;
+    if (strcmp(nm, "gliding_speed_value") == 0) v = 1.0f;
+    else if (strcmp(nm, "state") == 0) v = 3.0f;
+    I->vars.slots[id] = mol_num(v);
   }
 }
 

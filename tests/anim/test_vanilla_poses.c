@@ -1,7 +1,9 @@
 /* test_vanilla_poses — hand-worked bone positions of vanilla mobs whose setup animations use
  * `X − this` on positions (the rule in docs/animation.md): the wolf standing and sitting, the
  * enderman (children of body) and the parrot; the iron golem, whose first render controller no
- * pack defines, drawn with its default layer. Skips (77) when the vanilla pack is absent. */
+ * pack defines, drawn with its default layer; the bind poses vanilla's 1.21.0 re-export dropped
+ * (polar bear, fox, llama, snow golem, villager brim) back on the posed cubes. Skips (77) when
+ * the vanilla pack is absent. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -174,6 +176,120 @@ static void test_attack_default(void) {
   CHECK_NEAR(with_attack - without, -0.017452, 1e-4);
 }
 
+/* Raw-space bounds of a bone's first cube as posed (bind pose and bone matrix), divided by the
+ * layer's model scale: model units as in the geometry file. */
+static void posed_cube_raw(run *r, const char *name, float lo[3], float hi[3]) {
+  const anim_layer *L = &r->fr.layers[0];
+  const geo_model *m = L->geometry;
+  int b = geo_model_find_bone(m, name);
+  CHECK_MSG(b >= 0 && m->bones[b].n_cubes > 0, "bone %s with cubes", name);
+  for (int k = 0; k < 3; k++) lo[k] = 1e30f, hi[k] = -1e30f;
+  if (b < 0 || m->bones[b].n_cubes < 1) return;
+  const float *w = L->bones[b].world;
+  for (int f = 0; f < GEO_FACES; f++) {
+    float pos[4][3], uv[4][2], n[3];
+    if (!geo_cube_face_b(m, &m->bones[b], &m->cubes[m->bones[b].first_cube], (geo_face_id)f, pos, uv, n)) continue;
+    for (int v = 0; v < 4; v++) {
+      float q[3];
+      for (int i = 0; i < 3; i++) q[i] = w[i] * pos[v][0] + w[4 + i] * pos[v][1] + w[8 + i] * pos[v][2] + w[12 + i];
+      q[0] = -q[0];
+      for (int i = 0; i < 3; i++) {
+        float x = q[i] / L->model_scale[i];
+        lo[i] = fminf(lo[i], x), hi[i] = fmaxf(hi[i], x);
+      }
+    }
+  }
+}
+#define CHECK_BOX(r, name, x0, x1, y0, y1, z0, z1)                                        \
+  do {                                                                                  \
+    float lo_[3], hi_[3];                                                               \
+    posed_cube_raw((r), (name), lo_, hi_);                                              \
+    const float e_[6] = {(x0), (x1), (y0), (y1), (z0), (z1)};                           \
+    for (int i_ = 0; i_ < 3; i_++) {                                                    \
+      CHECK_MSG(fabsf(lo_[i_] - e_[2 * i_]) < 2e-3f && fabsf(hi_[i_] - e_[2 * i_ + 1]) < 2e-3f, \
+                "%s axis %d: [%g, %g], expected [%g, %g]", (name), i_, lo_[i_], hi_[i_],   \
+                e_[2 * i_], e_[2 * i_ + 1]);                                           \
+    }                                                                                   \
+  } while (0)
+
+/* Bind poses of vanilla's 1.8.0 files that its 1.21.0 re-export dropped (docs/packs.md), at
+ * rest. Bind pose +90 about x maps a cube offset (dy, dz) from the pivot to (dz, −dy), −90 to
+ * (−dz, dy) (§3.5: +rx pitches the front down).
+ * - polar bear body, pivot (−2,15,12), box x −7..7, y 14..28, z 5..16 (dy −1..13, dz −7..4):
+ *   animation.polarbear.move gives rotation 0 and Δy = −9 − this = 0 (this = 15 − 24) ⇒
+ *   y 8..19, z −1..13 (the 12-long shoulder box beyond it reaches the head at z −16);
+ * - fox body, pivot (0,8,0), box y 0..11, z −3..3 (animation.fox.setup: x = −this = 0) ⇒
+ *   y 5..11, z −3..8: the head's back (z −3) on its front, the tail pivot (z 7) at its back;
+ * - llama body, pivot (0,19,2), box x −6..6, y 11..29, z −5..5 ⇒ y 12..22, z −8..10;
+ * - snow golem arms, pivot (0,18,0), box x 1..13, y 20..22, z −1..1, inflate −0.5: arm1 bind
+ *   z +57.3 (R_raw = Rz(−57.3)), arm2 y 180 then z −57.3: mirror images, ends at x ±(12.5·cos
+ *   57.3° + 3.5·sin 57.3°) = ±9.69 and y 18 − 12.5·sin 57.3° + 2.5·cos 57.3° = 8.83 (corner
+ *   (12.5, 2.5) rel.), the inner corner (1.5, 2.5) at x ±(1.5·cos + 2.5·sin) = ±2.91 and the
+ *   top (1.5, 3.5) at y 18 − 1.5·sin + 3.5·cos = 18.63: both hang down and out (Java's
+ *   SnowGolemModel arms, zRot ±1 rad);
+ * - villager_v2 brim, pivot (0,24,0), box x −8..8, y 16..32, z −6..−5, inflate 0.1, bind −90
+ *   ⇒ x −8.1..8.1, y 28.9..30.1, z −8.1..8.1: a hat brim, not a plate before the face. */
+static void test_lost_bind_poses(void) {
+  run r;
+  if (run_frame0(&r, "minecraft:polar_bear", NULL, 0)) {
+    CHECK_BOX(&r, "body", -7, 7, 8, 19, -1, 13);
+    run_end(&r);
+  }
+  if (run_frame0(&r, "minecraft:fox", NULL, 0)) {
+    CHECK_BOX(&r, "body", -3, 3, 5, 11, -3, 8);
+    run_end(&r);
+  }
+  if (run_frame0(&r, "minecraft:llama", NULL, 0)) {
+    CHECK_BOX(&r, "body", -6, 6, 12, 22, -8, 10);
+    run_end(&r);
+  }
+  if (run_frame0(&r, "minecraft:snow_golem", NULL, 0)) {
+    float s = sinf(57.3f * 3.14159265f / 180), c = cosf(57.3f * 3.14159265f / 180);
+    float xe = 12.5f * c + 3.5f * s, yb = 18 - 12.5f * s + 2.5f * c, yt = 18 - 1.5f * s + 3.5f * c;
+    float z0 = -0.5f, z1 = 0.5f;
+    CHECK_NEAR(xe, 9.69, 0.01);
+    float xn = 1.5f * c + 2.5f * s; /* the inner corner nearest the body: (1.5, 2.5) rel. */
+    CHECK_BOX(&r, "arm1", xn, xe, yb, yt, z0, z1);
+    CHECK_BOX(&r, "arm2", -xe, -xn, yb, yt, z0, z1);
+    run_end(&r);
+  }
+  if (run_frame0(&r, "minecraft:villager_v2", NULL, 0)) {
+    CHECK_BOX(&r, "brim", -8.1f, 8.1f, 28.9f, 30.1f, -8.1f, 8.1f);
+    run_end(&r);
+  }
+}
+
+/* variable.state (the cat's and ocelot's movement state, set by the game) starts at 3 =
+ * walking, the standing pose: controller.animation.cat.move settles lie_down → walking at frame
+ * 0 (with 0 it went to sneaking: body and head 1 lower, tail1 0). animation.cat.walk at speed 0:
+ * tail1 −51.57, tail2 62 (+ cos·45·0). tail1's cube (pivot (0,9,8), x −0.5..0.5, y 1..9, z 8..9)
+ * with its restored bind pose +90 is the box dy 0..1, dz 0..8; the channel −51.57 (dy' = dy·c +
+ * dz·s, dz' = −dy·s + dz·c, c = cos −51.57° = 0.62160, s = −0.78333) puts its corners at
+ * (0,0), (0.6216, 0.7833), (−6.2666, 4.9728), (−5.6450, 5.7561): y 2.7334..9.6216, z 8..13.7561 —
+ * back and down from the rump, tail2 (62 + bind 90 in tail1's frame) back out at 100.4° from
+ * straight down. */
+static void test_cat_state(void) {
+  run r;
+  if (run_frame0(&r, "minecraft:cat", NULL, 0)) {
+    CHECK_STR(ctrl_state(&r, "controller.animation.cat.move"), "walking");
+    CHECK_NEAR(bone(&r, "tail1")->local_rotation[0], -51.57, 1e-4);
+    CHECK_NEAR(bone(&r, "tail2")->local_rotation[0], 62.0, 1e-4);
+    CHECK_POS(&r, "body", 0, 0, 0);
+    CHECK_BOX(&r, "tail1", -0.5f, 0.5f, 2.7334f, 9.6216f, 8.0f, 13.7561f);
+    CHECK_INT((int)anim_instance_diag_warnings(r.inst), 0);
+    run_end(&r);
+  }
+  if (run_frame0(&r, "minecraft:ocelot", NULL, 0)) {
+    CHECK_STR(ctrl_state(&r, "controller.animation.ocelot.move"), "walking");
+    run_end(&r);
+  }
+  /* the parrot assigns variable.state itself (standing on the ground: 1) */
+  if (run_frame0(&r, "minecraft:parrot", NULL, 0)) {
+    CHECK_STR(ctrl_state(&r, "controller.animation.parrot.move"), "standing");
+    run_end(&r);
+  }
+}
+
 static void test_missing_rc(void) {
   /* a render controller that no pack defines (controller.render.iron_golem in this pack):
    * its layer is the entity's default one, so the golem is not drawn as its cracks alone */
@@ -204,6 +320,8 @@ int main(void) {
     test_parrot();
     test_attack_default();
     test_missing_rc();
+    test_lost_bind_poses();
+    test_cat_state();
     scn_pack_close(P);
   }
   mr_diags_fini(&D);
