@@ -60,6 +60,13 @@ int cli_exit_for_diags(const cli_ctx *ctx);
  * frees name and str). False when the text is not NAME=NUMBER or NAME='STRING' for a query./variable. */
 bool cli_parse_set(const char *arg, scn_override *o);
 
+struct option;
+/* The usage error for an option getopt_long refused (call it with opterr = 0 and an optstring
+ * starting with ':'): c is what getopt_long returned (':' a missing value, '?' anything else);
+ * names the option — "option '--spp' needs a value", "unknown option '--bogus'", "option '--s'
+ * is ambiguous", "option '--json' takes no value". Returns MR_EXIT_USAGE. */
+int cli_option_error(cli_ctx *ctx, const char *cmd, int c, int argc, char **argv, const struct option *opts);
+
 /* Code of the one note that summarises pack diagnostics outside what a command uses; printed
  * without --verbose (unlike other notes), not under --quiet. */
 #define CLI_N_UNUSED_PACK_DIAGS 7001

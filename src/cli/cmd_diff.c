@@ -546,9 +546,10 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
   bool ok_new = false, ok_ref = false;
   if (r->multi && (!have_new || !have_ref)) {
     c->v = V_MISSING;
-    snprintf(c->msg, sizeof c->msg, "%s is missing", !have_new ? (have_ref ? "the new image" : "both images") : "the reference");
+    snprintf(c->msg, sizeof c->msg, "%s", !have_new ? (have_ref ? "the new image is missing" : "missing on both sides")
+                                                     : "the reference is missing");
     mr_error(&r->ctx->diags, DIFF_E_MISSING, !have_new ? &ln : &lr, "%s: no such file (%s)", c->name,
-             !have_new ? "new image" : "reference");
+             !have_new ? (have_ref ? "new image" : "new image nor reference") : "reference");
   }
   if (have_new || !r->multi) {
     ok_new = img_read(c->new_path, false, &na, err, sizeof err);
@@ -946,6 +947,11 @@ static int build_sequence(diff_run *r, const char *na, const char *rb, const fra
   return MR_EXIT_OK;
 }
 
+static bool ends_with_slash(const char *p) {
+  size_t n = strlen(p);
+  return n > 0 && p[n - 1] == '/';
+}
+
 static int list_images(const char *dir, char ***names, int *n) {
   DIR *d = opendir(dir);
   if (!d) return -1;
@@ -1105,6 +1111,12 @@ int cmd_diff(cli_ctx *ctx, int argc, char **argv) {
   } else if (is_dir(na) && is_dir(rb)) {
     r.multi = true;
     rc = build_folders(&r, na, rb);
+  } else if ((ends_with_slash(na) && !is_dir(na)) || (ends_with_slash(rb) && !is_dir(rb))) {
+    /* 'nope/' is a folder that does not exist, not an image named '' */
+    const char *bad = ends_with_slash(na) && !is_dir(na) ? na : rb;
+    mr_loc loc = {.file = bad};
+    mr_error(&ctx->diags, DIFF_E_UNREADABLE, &loc, "no such folder");
+    rc = MR_EXIT_INPUT;
   } else {
     diff_case *c = add_case(&r);
     if (c) {

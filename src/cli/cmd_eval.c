@@ -664,6 +664,14 @@ static int run_bench(cli_ctx *ctx, const char *cases_path, env *e, int runs) {
   }
   free(line);
   fclose(f);
+  if (n == 0) { /* progs[0] below needs one case */
+    mr_loc loc = {.file = cases_path};
+    mr_error(&ctx->diags, 7304, &loc, "no cases to time");
+    free(cases);
+    free(ev.qplain), free(ev.qstar), free(ev.writes);
+    mol_symtab_destroy(ev.syms);
+    return MR_EXIT_INPUT;
+  }
   mr_arena arena;
   mr_arena_init(&arena, 1 << 20);
   mr_diags d;
@@ -773,7 +781,8 @@ int cmd_eval(cli_ctx *ctx, int argc, char **argv) {
   int runs = 7;
   char **sets = calloc((size_t)argc + 1, sizeof *sets);
   int nsets = 0, c, rc = MR_EXIT_OK;
-  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+  opterr = 0; /* cli_option_error names the option */
+  while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
     switch (c) {
       case 's': sets[nsets++] = optarg; break;
       case 'e': env_path = optarg; break;
@@ -787,7 +796,10 @@ int cmd_eval(cli_ctx *ctx, int argc, char **argv) {
         return MR_EXIT_OK;
       default:
         free(sets);
-        return cli_usage_error(ctx, "eval", "unknown option");
+        if (c == '?' && optopt && (isdigit(optopt) || optopt == '.' || optopt == '(' || optopt == '!'))
+          return cli_usage_error(ctx, "eval", "unknown option '-%c': an expression starting with '-' goes after '--' "
+                                 "(mobrender eval -- '-1 + q.x')", optopt);
+        return cli_option_error(ctx, "eval", c, argc, argv, opts);
     }
   }
   int nexpr = argc - optind;

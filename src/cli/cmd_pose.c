@@ -15,10 +15,11 @@
 #define POSE_E_INPUT 7201 /* pose: unknown entity, scene without entity, out of memory (docs/pose-format.md) */
 #define POSE_MAX_SETS 256
 #define POSE_MAX_ANIMS 64
+#define POSE_MAX_FRAME 10000000 /* posing simulates every frame from 0: about 1.5 s per million */
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: mobrender pose SCENE.json [--entity K] [options]\n"
+          "usage: mobrender pose SCENE.json [--pack DIR…] [--entity K] [options]\n"
           "       mobrender pose --pack DIR [--pack DIR…] --entity ID [--animation NAME…] [options]\n"
           "\n"
           "Prints, for one frame, every bone's local channels, world matrix, visibility and material,\n"
@@ -26,7 +27,8 @@ static void usage(FILE *f) {
           "\n"
           "options:\n"
           "  --entity K          scene mode: entity by name (default: the first); pack mode: identifier\n"
-          "  --pack DIR          a resource pack (repeatable; later packs override earlier ones)\n"
+          "  --pack DIR          a resource pack (repeatable; later packs override earlier ones;\n"
+          "                      with a scene file: added on top of the scene's packs)\n"
           "  --animation NAME    replace the root animate list (repeatable; short name or identifier)\n"
           "  --set NAME=VALUE    query.x / variable.x input (repeatable), e.g. --set query.is_baby=1;\n"
           "                      a VALUE in single quotes is a string\n"
@@ -314,7 +316,9 @@ static int pose_bench(cli_ctx *ctx, scn_pack *pack, int frames, int crowd, const
   return MR_EXIT_OK;
 }
 
-int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
+/* The command; the --set values it parses go to `sets` (*n_sets_out of them), freed by cmd_pose
+ * whatever the outcome. */
+static int pose_main(cli_ctx *ctx, int argc, char **argv, scn_override *sets, int *n_sets_out) {
   static const struct option opts[] = {
       {"entity", required_argument, NULL, 'e'}, {"pack", required_argument, NULL, 'p'},
       {"animation", required_argument, NULL, 'a'}, {"set", required_argument, NULL, 's'},
@@ -326,11 +330,11 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
   int bench_frames = 0, bench_crowd = 0;
   const char *entity_arg = NULL, *packs[CLI_MAX_PACKS], *anims[POSE_MAX_ANIMS];
   int n_packs = 0, n_anims = 0, n_sets = 0, frame = 0;
-  scn_override sets[POSE_MAX_SETS];
   float fps = 0.0f, time_s = -1.0f, anim_time = 0.0f;
   bool json = false, rest = false, fixed = false, have_frame = false;
   int c;
-  while ((c = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
+  opterr = 0; /* cli_option_error names the option */
+  while ((c = getopt_long(argc, argv, ":h", opts, NULL)) != -1) {
     char *end;
     switch (c) {
     case 'e': entity_arg = optarg; break;
@@ -346,12 +350,12 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
       if (n_sets >= POSE_MAX_SETS) return cli_usage_error(ctx, "pose", "at most %d --set", POSE_MAX_SETS);
       if (!cli_parse_set(optarg, &sets[n_sets]))
         return cli_usage_error(ctx, "pose", "--set expects query.NAME=NUMBER or variable.NAME='text', got '%s'", optarg);
-      n_sets++;
+      *n_sets_out = ++n_sets;
       break;
     case 'f':
       frame = (int)strtol(optarg, &end, 10);
-      if (end == optarg || *end || frame < 0 || frame > 10000000)
-        return cli_usage_error(ctx, "pose", "--frame expects a frame number ≥ 0, got '%s'", optarg);
+      if (end == optarg || *end || frame < 0 || frame > POSE_MAX_FRAME)
+        return cli_usage_error(ctx, "pose", "--frame expects a frame number 0..%d, got '%s'", POSE_MAX_FRAME, optarg);
       have_frame = true;
       break;
     case 't':
@@ -375,14 +379,13 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
     case 'C': bench_crowd = atoi(optarg); break;
     case 'j': json = true; break;
     case 'h': usage(stdout); return MR_EXIT_OK;
-    default: return cli_usage_error(ctx, "pose", "unknown option");
+    default: return cli_option_error(ctx, "pose", c, argc, argv, opts);
     }
   }
   if (have_frame && time_s >= 0.0f) return cli_usage_error(ctx, "pose", "give --frame or --time, not both");
   const char *scene_path = optind < argc ? argv[optind] : NULL;
   if (optind + 1 < argc) return cli_usage_error(ctx, "pose", "unexpected argument '%s'", argv[optind + 1]);
   if (!scene_path && n_packs == 0) return cli_usage_error(ctx, "pose", "give a scene file or --pack DIR");
-  if (scene_path && n_packs > 0) return cli_usage_error(ctx, "pose", "give a scene file or --pack, not both");
   if (bench_frames > 0 && n_packs > 0) {
     scn_pack *bp = scn_pack_open(packs, n_packs, &ctx->diags);
     if (!bp) return MR_EXIT_INPUT;
@@ -402,6 +405,7 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
   scn_anim_override aov[POSE_MAX_ANIMS];
   scn_override *qs = NULL, *vs = NULL;
   scn_pack *pack = NULL;
+  const char **stack = NULL; /* the scene's packs, then --pack's (as `render` stacks them) */
   anim_instance *inst = NULL;
   mr_arena arena;
   mr_arena_init(&arena, 0);
@@ -432,7 +436,21 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
       }
     }
     ent = scene.entities[pick];
-    for (int i = 0; i < scene.n_packs; i++) packs[n_packs++] = scene.packs[i];
+    /* however many the scene lists (copying them into packs[64] overflowed) */
+    stack = calloc((size_t)scene.n_packs + (size_t)n_packs + 1, sizeof *stack);
+    if (!stack) {
+      rc = MR_EXIT_INTERNAL;
+      goto done;
+    }
+    for (int i = 0; i < scene.n_packs; i++) stack[i] = scene.packs[i];
+    for (int i = 0; i < n_packs; i++) stack[scene.n_packs + i] = packs[i];
+    n_packs += scene.n_packs;
+    if (n_packs == 0) { /* scn_pack_open of nothing failed without a word */
+      mr_error(&ctx->diags, POSE_E_INPUT, &(mr_loc){.file = scene_path},
+               "no resource pack: give --pack DIR or list \"packs\" in the scene");
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
     if (fps <= 0.0f) fps = scene.render.fps;
   } else {
     ent.identifier = entity_arg;
@@ -472,11 +490,19 @@ int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
     ent.fixed_anim_time = true;
     ent.anim_time = anim_time;
   }
-  if (time_s >= 0.0f) frame = (int)lroundf(time_s * fps);
+  if (time_s >= 0.0f) {
+    double f = (double)time_s * fps;
+    if (f > POSE_MAX_FRAME + 0.5) { /* --time 1e6 --fps 1000 simulated 10^9 frames (a hang) */
+      rc = cli_usage_error(ctx, "pose", "--time %g at %g fps is frame %.0f; at most frame %d", (double)time_s, (double)fps, f,
+                           POSE_MAX_FRAME);
+      goto done;
+    }
+    frame = (int)lround(f);
+  }
 
   mr_diags pack_diags; /* strict off: only what concerns the entity is judged (cli_take_pack_diags) */
   mr_diags_init(&pack_diags);
-  pack = scn_pack_open(packs, n_packs, &pack_diags);
+  pack = scn_pack_open(stack ? (const char *const *)stack : packs, n_packs, &pack_diags);
   const scn_entity *E = pack ? scn_pack_entity(pack, ent.identifier) : NULL;
   cli_take_pack_diags(ctx, &pack_diags, E ? pack : NULL, &E, E ? 1 : 0);
   mr_diags_fini(&pack_diags);
@@ -509,12 +535,20 @@ done:
   anim_instance_destroy(inst);
   if (pack) scn_pack_close(pack);
   mr_arena_fini(&arena);
+  free(stack);
+  free(qs);
+  free(vs);
+  if (scene_loaded) scn_scene_fini(&scene);
+  return rc;
+}
+
+int cmd_pose(cli_ctx *ctx, int argc, char **argv) {
+  scn_override sets[POSE_MAX_SETS];
+  int n_sets = 0;
+  int rc = pose_main(ctx, argc, argv, sets, &n_sets);
   for (int i = 0; i < n_sets; i++) {
     free((char *)sets[i].name);
     free((char *)sets[i].str);
   }
-  free(qs);
-  free(vs);
-  if (scene_loaded) scn_scene_fini(&scene);
   return rc;
 }

@@ -36,6 +36,7 @@ typedef struct rjob {
   scn_override sets[RJ_MAX_SETS];
   int n_sets;
   int width, height, spp, threads, max_depth;
+  bool has_spp, has_max_depth; /* given on the command line (any value: the renderer judges it) */
   long long seed;            /* -1 = scene's */
   const char *frames;        /* frame list spec */
   const char *pattern;
@@ -56,8 +57,6 @@ typedef struct rjob {
 static void rjob_defaults(rjob *j, const char *cmd) {
   memset(j, 0, sizeof *j);
   j->cmd = cmd;
-  j->spp = -1;
-  j->max_depth = -1;
   j->seed = -1;
   j->ground = -1;
   j->catcher = -1;
@@ -103,6 +102,7 @@ static const char rjob_options_help[] =
 static bool parse_int_arg(const char *s, long lo, long hi, int *out) {
   char *end;
   errno = 0;
+  if (!((*s >= '0' && *s <= '9') || (*s == '-' && s[1] >= '0' && s[1] <= '9'))) return false; /* no blanks, no + */
   long v = strtol(s, &end, 10);
   if (end == s || *end || errno || v < lo || v > hi) return false;
   *out = (int)v;
@@ -124,7 +124,8 @@ static int rjob_parse_common(rjob *j, cli_ctx *ctx, int c, const char *arg) {
     return 0;
   case O_SET:
     if (j->n_sets >= RJ_MAX_SETS) return 100 + cli_usage_error(ctx, cmd, "too many --set (limit is %d)", RJ_MAX_SETS);
-    if (!cli_parse_set(arg, &j->sets[j->n_sets])) return 100 + cli_usage_error(ctx, cmd, "--set expects query.NAME=NUMBER, got '%s'", arg);
+    if (!cli_parse_set(arg, &j->sets[j->n_sets]))
+      return 100 + cli_usage_error(ctx, cmd, "--set expects query.NAME=NUMBER or variable.NAME='text' (a finite number, no blanks), got '%s'", arg);
     j->n_sets++;
     return 0;
   case O_FRAMES: j->frames = arg; return 0;
@@ -144,6 +145,7 @@ static int rjob_parse_common(rjob *j, cli_ctx *ctx, int c, const char *arg) {
   }
   case O_SPP:
     if (!parse_int_arg(arg, INT_MIN, INT_MAX, &j->spp)) return 100 + cli_usage_error(ctx, cmd, "--spp expects a number, got '%s'", arg);
+    j->has_spp = true; /* -1 too: the renderer refuses it (it used to mean "the scene's") */
     return 0;
   case 'o': j->pattern = arg; return 0;
   case O_LOOK: j->look = arg; return 0;
@@ -157,9 +159,16 @@ static int rjob_parse_common(rjob *j, cli_ctx *ctx, int c, const char *arg) {
     if (!parse_int_arg(arg, 0, 1024, &j->threads)) return 100 + cli_usage_error(ctx, cmd, "--threads expects 0..1024");
     return 0;
   case O_SHARD: {
-    int k, n;
-    char extra;
-    if (sscanf(arg, "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 0 || k >= n)
+    int k = -1, n = 0;
+    const char *sl = strchr(arg, '/');
+    char kbuf[16];
+    bool ok = sl && (size_t)(sl - arg) < sizeof kbuf;
+    if (ok) {
+      memcpy(kbuf, arg, (size_t)(sl - arg));
+      kbuf[sl - arg] = 0;
+      ok = parse_int_arg(kbuf, 0, INT_MAX, &k) && parse_int_arg(sl + 1, 1, INT_MAX, &n);
+    }
+    if (!ok || k >= n)
       return 100 + cli_usage_error(ctx, cmd, "--shard expects K/N with 0 <= K < N, got '%s'", arg);
     j->shard_k = k, j->shard_n = n;
     return 0;
@@ -181,6 +190,7 @@ static int rjob_parse_common(rjob *j, cli_ctx *ctx, int c, const char *arg) {
     return 0;
   case O_DEPTH:
     if (!parse_int_arg(arg, INT_MIN, INT_MAX, &j->max_depth)) return 100 + cli_usage_error(ctx, cmd, "--max-depth expects a number");
+    j->has_max_depth = true;
     return 0;
   default: return 1;
   }
@@ -202,6 +212,24 @@ static int mkdirs_for(const char *file) {
   }
   if (buf[0] && mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
   return access(buf[0] ? buf : "/", W_OK | X_OK) == 0 ? 0 : -1;
+}
+
+/* Creates and removes a hidden file beside `file`: 0 when the folder takes new files. */
+static int probe_writable(const char *file) {
+  char buf[PATH_MAX];
+  const char *slash = strrchr(file, '/');
+  int n = slash ? snprintf(buf, sizeof buf, "%.*s/.mobrender-probe-XXXXXX", (int)(slash - file), file)
+                : snprintf(buf, sizeof buf, ".mobrender-probe-XXXXXX");
+  if (n < 0 || (size_t)n >= sizeof buf) {
+    errno = ENAMETOOLONG;
+    return -1;
+  }
+  errno = 0;
+  int fd = mkstemp(buf);
+  if (fd < 0) return -1;
+  close(fd);
+  unlink(buf);
+  return 0;
 }
 
 static uint64_t fnv1a(uint64_t h, const void *p, size_t n) {
@@ -325,6 +353,7 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   mr_diags pack_diags; /* scn_pack_open's, strict off: filtered to what the scene uses */
   mr_diags_init(&pack_diags);
   const scn_entity **used = NULL;
+  const char **packs = NULL;
 
   /* 1. the scene: a file, or built from --pack/--entity */
   const char *scene_path = j->scene_path;
@@ -379,23 +408,28 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
     }
     n_ents = keep;
     if (n_ents == 0) {
-      mr_error(d, RJ_E_CLI, NULL, "%s: %s", scene_path ? scene_path : "scene",
-               j->entity ? "no entity of that name in the scene" : "the scene has no entity");
+      mr_loc loc = {.file = scene_path};
+      if (j->entity) mr_error(d, RJ_E_CLI, &loc, "no entity named '%s' in the scene (--entity takes an entity's name or identifier)", j->entity);
+      else mr_error(d, RJ_E_CLI, &loc, "the scene has no entity: give \"entity\" or \"entities\"");
       rc = MR_EXIT_INPUT;
       goto done;
     }
   }
   scene_hash = fnv1a(scene_hash, &n_ents, sizeof n_ents);
   /* command-line settings override the scene's (queries, variables, animations) */
-  ovs = calloc((size_t)n_ents * 2, sizeof(scn_override) * (RJ_MAX_SETS + 64));
+  size_t n_ovs = 1;
+  for (int i = 0; i < n_ents; i++) n_ovs += (size_t)ents[i].n_queries + (size_t)ents[i].n_variables + 2 * (size_t)j->n_sets;
+  ovs = calloc(n_ovs, sizeof *ovs);
   for (int a = 0; a < j->n_anims; a++) anims[a] = (scn_anim_override){.name = j->anims[a], .speed = 1, .weight = 1};
   if (!ovs) goto oom;
+  scn_override *next_ov = ovs;
   for (int i = 0; i < n_ents; i++) {
     scn_scene_entity *e = &ents[i];
-    scn_override *qs = ovs + (size_t)i * 2 * (RJ_MAX_SETS + 64), *vs = qs + RJ_MAX_SETS + 64;
+    scn_override *qs = next_ov, *vs = qs + e->n_queries + j->n_sets;
+    next_ov = vs + e->n_variables + j->n_sets;
     int nq = 0, nv = 0;
-    for (int k = 0; k < e->n_queries && nq < 64; k++) qs[nq++] = e->queries[k];
-    for (int k = 0; k < e->n_variables && nv < 64; k++) vs[nv++] = e->variables[k];
+    for (int k = 0; k < e->n_queries; k++) qs[nq++] = e->queries[k];
+    for (int k = 0; k < e->n_variables; k++) vs[nv++] = e->variables[k];
     for (int k = 0; k < j->n_sets; k++) {
       if (strncmp(j->sets[k].name, "query.", 6) == 0) qs[nq++] = j->sets[k];
       else vs[nv++] = j->sets[k];
@@ -413,8 +447,8 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   rt_options_from_scene(&o, &scene.render);
   if (j->width) o.width = j->width;
   if (j->height) o.height = j->height;
-  if (j->spp != -1) o.spp = j->spp;
-  if (j->max_depth != -1) o.max_depth = j->max_depth;
+  if (j->has_spp) o.spp = j->spp;
+  if (j->has_max_depth) o.max_depth = j->max_depth;
   if (j->seed >= 0) o.seed = (unsigned)j->seed;
   if (j->has_exposure) o.exposure = j->exposure;
   if (j->ground == 0) o.ground = false;
@@ -523,15 +557,21 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
       rc = MR_EXIT_INPUT;
       goto done;
     }
-    if (mkdirs_for(first) != 0) {
-      mr_loc loc = {.file = first};
-      mr_error(d, RT_E_OUTPUT, &loc, "the output folder cannot be created or written: %s", strerror(errno ? errno : EACCES));
+    /* the name first, then the folder: bad input creates nothing */
+    const char *ext = strrchr(first, '.');
+    if (ext && strchr(ext, '/')) ext = NULL;
+    if (j->export_obj ? !(ext && strcmp(ext, ".obj") == 0 && ext > first && ext[-1] != '/')
+                      : !(ext && (strcasecmp(ext, ".png") == 0 || strcasecmp(ext, ".exr") == 0))) {
+      mr_error(d, RT_E_OUTPUT, NULL, "output '%s': use a %s name", first, j->export_obj ? "FILE.obj" : ".png or .exr");
       rc = MR_EXIT_INPUT;
       goto done;
     }
-    const char *ext = strrchr(first, '.');
-    if (!j->export_obj && !(ext && (strcasecmp(ext, ".png") == 0 || strcasecmp(ext, ".exr") == 0))) {
-      mr_error(d, RT_E_OUTPUT, NULL, "output '%s': use a .png or .exr name", first);
+    /* a folder that exists but takes no file (read-only file system, /proc, root's access()
+     * says yes) is found by creating a file in it, not after the first frame has rendered */
+    if (mkdirs_for(first) != 0 || probe_writable(first) != 0) {
+      int e = errno ? errno : EACCES;
+      mr_loc loc = {.file = first};
+      mr_error(d, RT_E_OUTPUT, &loc, "the output folder cannot be created or written: %s", strerror(e));
       rc = MR_EXIT_INPUT;
       goto done;
     }
@@ -543,9 +583,11 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   }
 
   /* 6. packs and instances */
-  const char *packs[CLI_MAX_PACKS * 2];
+  /* the scene's packs, then --pack's, however many (more than 64 used to be dropped silently) */
+  packs = calloc((size_t)scene.n_packs + (size_t)j->n_packs + 1, sizeof *packs);
+  if (!packs) goto oom;
   int n_packs = 0;
-  for (int i = 0; i < scene.n_packs && n_packs < CLI_MAX_PACKS; i++) packs[n_packs++] = scene.packs[i];
+  for (int i = 0; i < scene.n_packs; i++) packs[n_packs++] = scene.packs[i];
   for (int i = 0; i < j->n_packs; i++) packs[n_packs++] = j->packs[i];
   if (n_packs == 0) {
     mr_error(d, RJ_E_CLI, NULL, "no resource pack: give --pack DIR or list packs in the scene");
@@ -662,7 +704,18 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
     if (aov_look) aov_to_main(&film, aov_look, strstr(pattern, ".png") != NULL);
     char out[PATH_MAX], hash[24];
     snprintf(hash, sizeof hash, "%016llx", (unsigned long long)scene_hash);
-    rt_pattern_expand(pattern, frame, sequence, out, sizeof out);
+    if (!rt_pattern_expand(pattern, frame, sequence, out, sizeof out)) {
+      mr_error(d, RT_E_PATTERN, NULL, "output pattern '%s' is too long for frame %d", pattern, frame);
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+    if (mkdirs_for(out) != 0) { /* a # in a folder name: each frame its own folder */
+      int e = errno ? errno : EACCES;
+      mr_loc loc = {.file = out};
+      mr_error(d, RT_E_OUTPUT, &loc, "the output folder cannot be created or written: %s", strerror(e));
+      rc = MR_EXIT_INTERNAL;
+      goto done;
+    }
     if (!rt_film_write(&film, out, frame, frame / fps, o.look == RT_LOOK_PATH ? o.spp : 1, o.seed, hash, look, d)) {
       rc = MR_EXIT_INTERNAL;
       goto done;
@@ -688,6 +741,7 @@ done:
     cli_take_pack_diags(ctx, &pack_diags, NULL, NULL, 0);
   mr_diags_fini(&pack_diags);
   free(used);
+  free(packs);
   if (inst)
     for (int i = 0; i < n_ents; i++) anim_instance_destroy(inst[i]);
   free(inst);
@@ -725,45 +779,54 @@ static void usage(FILE *f) {
           rjob_options_help);
 }
 
-/* Options of all three commands; `cmd` selects the behaviour. */
-int rjob_main(cli_ctx *ctx, int argc, char **argv, const char *cmd, void (*usage_fn)(FILE *)) {
-  rjob j;
-  rjob_defaults(&j, cmd);
-  bool tt = strcmp(cmd, "turntable") == 0, ex = strcmp(cmd, "export") == 0;
-  j.turntable = tt;
-  j.export_obj = ex;
-  bool have_frame = false;
+/* Parses the options of all three commands into j (`cmd` selects the behaviour). Returns -1
+ * when the job should run, else the exit code (help, usage errors). */
+static int rjob_parse(cli_ctx *ctx, rjob *j, int argc, char **argv, const char *cmd, void (*usage_fn)(FILE *)) {
+  bool tt = j->turntable, ex = j->export_obj;
   int c;
-  while ((c = getopt_long(argc, argv, "o:", rjob_long_options, NULL)) != -1) {
+  opterr = 0; /* cli_option_error names the option; getopt's own message would come first */
+  while ((c = getopt_long(argc, argv, ":o:", rjob_long_options, NULL)) != -1) {
     if (c == O_HELP) {
       usage_fn(stdout);
-      for (int i = 0; i < j.n_sets; i++) free((char *)j.sets[i].name), free((char *)j.sets[i].str);
       return MR_EXIT_OK;
     }
+    if (c == ':' || c == '?') return cli_option_error(ctx, cmd, c, argc, argv, rjob_long_options);
     if (c == O_FRAME) {
       if (!ex) return cli_usage_error(ctx, cmd, "use --frames (--frame is for export)");
-      if (!parse_int_arg(optarg, 0, INT_MAX, &j.export_frame)) return cli_usage_error(ctx, cmd, "--frame expects a number >= 0");
-      have_frame = true;
+      if (!parse_int_arg(optarg, 0, INT_MAX, &j->export_frame))
+        return cli_usage_error(ctx, cmd, "--frame expects a number >= 0, got '%s'", optarg);
       continue;
     }
     if (c == O_FRAMES && tt) {
       int n;
       if (parse_int_arg(optarg, INT_MIN, INT_MAX, &n)) {
         if (n < 1 || n > 100000) return cli_usage_error(ctx, cmd, "--frames N expects 1..100000 frames per turn");
-        j.turntable_frames = n;
+        j->turntable_frames = n;
         continue;
       }
     }
     if (c == O_FRAMES && ex) return cli_usage_error(ctx, cmd, "use --frame N");
-    int r = rjob_parse_common(&j, ctx, c, optarg);
+    int r = rjob_parse_common(j, ctx, c, optarg);
     if (r >= 100) return r - 100;
-    if (r == 1) return cli_usage_error(ctx, cmd, "unknown option");
+    if (r == 1) return cli_option_error(ctx, cmd, '?', argc, argv, rjob_long_options);
   }
-  (void)have_frame;
-  if (optind < argc) j.scene_path = argv[optind++];
+  if (optind < argc) j->scene_path = argv[optind++];
   if (optind < argc) return cli_usage_error(ctx, cmd, "unexpected argument '%s'", argv[optind]);
-  if (!tt && !j.scene_path && j.n_packs == 0) return cli_usage_error(ctx, cmd, "give a scene file");
-  if (ex && !j.pattern) return cli_usage_error(ctx, cmd, "give -o FILE.obj");
+  if (!tt && !j->scene_path && j->n_packs == 0) return cli_usage_error(ctx, cmd, "give a scene file");
+  if (ex && !j->pattern) return cli_usage_error(ctx, cmd, "give -o FILE.obj");
+  return -1;
+}
+
+int rjob_main(cli_ctx *ctx, int argc, char **argv, const char *cmd, void (*usage_fn)(FILE *)) {
+  rjob j;
+  rjob_defaults(&j, cmd);
+  j.turntable = strcmp(cmd, "turntable") == 0;
+  j.export_obj = strcmp(cmd, "export") == 0;
+  int rc = rjob_parse(ctx, &j, argc, argv, cmd, usage_fn);
+  if (rc >= 0) { /* rjob_run frees the --set values otherwise */
+    for (int i = 0; i < j.n_sets; i++) free((char *)j.sets[i].name), free((char *)j.sets[i].str);
+    return rc;
+  }
   return rjob_run(ctx, &j);
 }
 
