@@ -354,6 +354,11 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   mr_diags_init(&pack_diags);
   const scn_entity **used = NULL;
   const char **packs = NULL;
+  struct rj_out {
+    const char *pattern;
+    unsigned aovs; /* RT_AOV_* bits this output writes (EXR layers) */
+  } *outs = NULL;
+  int n_outs = 0;
 
   /* 1. the scene: a file, or built from --pack/--entity */
   const char *scene_path = j->scene_path;
@@ -471,14 +476,24 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   scene_hash = fnv1a(scene_hash, &o.width, sizeof o.width);
   scene_hash = fnv1a(scene_hash, &o.height, sizeof o.height);
   scene_hash = fnv1a(scene_hash, &o.spp, sizeof o.spp);
-  /* outputs: -o replaces the scene's first output pattern */
-  const char *pattern = j->pattern;
-  if (!pattern && scene.n_outputs > 0) pattern = scene.outputs[0].pattern;
-  if (!pattern) pattern = j->export_obj ? "out/posed.obj" : "out/render.####.png";
-  if (!aov_look && scene.n_outputs > 0 && !j->pattern)
-    for (int i = 0; i < scene.outputs[0].n_aovs; i++) o.aovs |= aov_bits(scene.outputs[0].aovs[i]);
-  if (!aov_look && j->pattern && strstr(pattern, ".exr") && scene.n_outputs > 0)
-    for (int i = 0; i < scene.outputs[0].n_aovs; i++) o.aovs |= aov_bits(scene.outputs[0].aovs[i]);
+  /* outputs: every one of the scene's ("output", then "outputs": only the first used to be
+   * written); -o replaces them all and keeps the first one's AOVs when it is an EXR */
+  n_outs = j->pattern || scene.n_outputs == 0 ? 1 : scene.n_outputs;
+  outs = calloc((size_t)n_outs, sizeof *outs);
+  if (!outs) goto oom;
+  if (j->pattern || scene.n_outputs == 0) {
+    outs[0].pattern = j->pattern ? j->pattern : j->export_obj ? "out/posed.obj" : "out/render.####.png";
+    if (!aov_look && j->pattern && strstr(j->pattern, ".exr") && scene.n_outputs > 0)
+      for (int i = 0; i < scene.outputs[0].n_aovs; i++) outs[0].aovs |= aov_bits(scene.outputs[0].aovs[i]);
+  } else {
+    for (int k = 0; k < n_outs; k++) {
+      outs[k].pattern = scene.outputs[k].pattern;
+      if (!aov_look)
+        for (int i = 0; i < scene.outputs[k].n_aovs; i++) outs[k].aovs |= aov_bits(scene.outputs[k].aovs[i]);
+    }
+  }
+  for (int k = 0; k < n_outs; k++) o.aovs |= outs[k].aovs;
+  const char *pattern = outs[0].pattern;
 
   /* 3. frames */
   if (j->export_obj) {
@@ -521,10 +536,8 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
       rc = MR_EXIT_INPUT;
       goto done;
     }
+  /* a pattern without # gets .NNNN before its extension (rt_pattern_expand) */
   bool sequence = n_frames > 1 || j->turntable || (j->frames != NULL);
-  if (!j->export_obj && n_frames > 1 && !strchr(pattern, '#')) {
-    /* distinct names per frame: insert .#### before the extension */
-  }
 
   /* 4. lights: scene's; --env replaces them with one environment map */
   int n_lights = scene.n_lights;
@@ -550,10 +563,10 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
     rc = MR_EXIT_INPUT;
     goto done;
   }
-  {
+  for (int k = 0; k < n_outs; k++) {
     char first[PATH_MAX];
-    if (!rt_pattern_expand(pattern, frames[0], sequence && !j->export_obj, first, sizeof first)) {
-      mr_error(d, RT_E_PATTERN, NULL, "output pattern '%s' is too long", pattern);
+    if (!rt_pattern_expand(outs[k].pattern, frames[0], sequence && !j->export_obj, first, sizeof first)) {
+      mr_error(d, RT_E_PATTERN, NULL, "output pattern '%s' is too long", outs[k].pattern);
       rc = MR_EXIT_INPUT;
       goto done;
     }
@@ -701,30 +714,44 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
     const rt_stats *st = rt_renderer_stats(r);
     pg.rays_done += st->camera_rays + st->bounce_rays + st->shadow_rays;
     pg.ray_secs += st->render_seconds;
-    if (aov_look) aov_to_main(&film, aov_look, strstr(pattern, ".png") != NULL);
-    char out[PATH_MAX], hash[24];
+    char out[PATH_MAX], first_out[PATH_MAX], hash[24];
     snprintf(hash, sizeof hash, "%016llx", (unsigned long long)scene_hash);
-    if (!rt_pattern_expand(pattern, frame, sequence, out, sizeof out)) {
-      mr_error(d, RT_E_PATTERN, NULL, "output pattern '%s' is too long for frame %d", pattern, frame);
-      rc = MR_EXIT_INPUT;
-      goto done;
-    }
-    if (mkdirs_for(out) != 0) { /* a # in a folder name: each frame its own folder */
-      int e = errno ? errno : EACCES;
-      mr_loc loc = {.file = out};
-      mr_error(d, RT_E_OUTPUT, &loc, "the output folder cannot be created or written: %s", strerror(e));
-      rc = MR_EXIT_INTERNAL;
-      goto done;
-    }
-    if (!rt_film_write(&film, out, frame, frame / fps, o.look == RT_LOOK_PATH ? o.spp : 1, o.seed, hash, look, d)) {
-      rc = MR_EXIT_INTERNAL;
-      goto done;
+    for (int k = 0; k < n_outs; k++) {
+      if (aov_look) aov_to_main(&film, aov_look, strstr(outs[k].pattern, ".png") != NULL);
+      if (!rt_pattern_expand(outs[k].pattern, frame, sequence, out, sizeof out)) {
+        mr_error(d, RT_E_PATTERN, NULL, "output pattern '%s' is too long for frame %d", outs[k].pattern, frame);
+        rc = MR_EXIT_INPUT;
+        goto done;
+      }
+      if (mkdirs_for(out) != 0) { /* a # in a folder name: each frame its own folder */
+        int e = errno ? errno : EACCES;
+        mr_loc loc = {.file = out};
+        mr_error(d, RT_E_OUTPUT, &loc, "the output folder cannot be created or written: %s", strerror(e));
+        rc = MR_EXIT_INTERNAL;
+        goto done;
+      }
+      /* this output's layers only: the film holds the union of every output's AOVs */
+      rt_film view = film;
+      unsigned keep = outs[k].aovs | (aov_look ? aov_bits(aov_look) : 0u);
+      view.aovs = film.aovs & keep;
+      if (!(keep & RT_AOV_ALBEDO)) view.albedo = NULL;
+      if (!(keep & RT_AOV_NORMAL)) view.normal = NULL;
+      if (!(keep & RT_AOV_DEPTH)) view.depth = NULL;
+      if (!(keep & RT_AOV_ID)) view.id = NULL;
+      if (!rt_film_write(&view, out, frame, frame / fps, o.look == RT_LOOK_PATH ? o.spp : 1, o.seed, hash, look, d)) {
+        rc = MR_EXIT_INTERNAL;
+        goto done;
+      }
+      if (k == 0) snprintf(first_out, sizeof first_out, "%s", out);
     }
     done_frames++;
     if (!ctx->quiet) {
       double rays = (double)(st->camera_rays + st->bounce_rays + st->shadow_rays);
       if (pg.tty) fprintf(stderr, "\r\033[K");
-      fprintf(stderr, "frame %d (%d/%d): %s  %.2fs  %.2f Mrays/s  build %.2f ms\n", frame, done_frames, pg.n_frames, out,
+      char more[32] = "";
+      if (n_outs > 1) snprintf(more, sizeof more, " (+%d more)", n_outs - 1);
+      fprintf(stderr, "frame %d (%d/%d): %s%s  %.2fs  %.2f Mrays/s  build %.2f ms\n", frame, done_frames, pg.n_frames,
+              first_out, more,
               st->render_seconds, st->render_seconds > 0 ? rays / st->render_seconds * 1e-6 : 0.0,
               st->build_seconds * 1e3);
     }
@@ -742,6 +769,7 @@ done:
   mr_diags_fini(&pack_diags);
   free(used);
   free(packs);
+  free(outs);
   if (inst)
     for (int i = 0; i < n_ents; i++) anim_instance_destroy(inst[i]);
   free(inst);

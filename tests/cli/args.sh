@@ -97,6 +97,28 @@ expect "# in a folder name" 0
 [ -f o/f0000/x.png ] && [ -f o/f0001/x.png ] && pass=$((pass+1)) || { echo "FAIL # in a folder name: $(find o)"; fail=$((fail+1)); }
 ls -A o/f0000 | grep -q probe && { echo "FAIL probe file left behind"; fail=$((fail+1)); } || pass=$((pass+1))
 
+# ---- every output of a scene is written ("output", then "outputs"; only the first was), each EXR
+# with its own AOV layers; -o replaces them all
+cat > outs.json <<JSON
+{ "packs": ["$zoo"], "entity": "mobrender:crate", "render": { "width": 24, "height": 16, "look": "game", "frames": [0, 1] },
+  "output": "o/outs/one.####.png",
+  "outputs": [ { "pattern": "o/outs/two.####.exr", "aovs": ["depth"] }, { "pattern": "o/outs/three.####.exr", "aovs": ["albedo"] } ] }
+JSON
+run "$bin" render outs.json
+expect "three outputs" 0 'frame 1 \(2/2\): o/outs/one.0001.png \(\+2 more\)'
+got="$(cd o/outs 2>/dev/null && ls | tr '\n' ' ')"
+[ "$got" = "one.0000.png one.0001.png three.0000.exr three.0001.exr two.0000.exr two.0001.exr " ] && pass=$((pass+1)) \
+  || { echo "FAIL three outputs: wrote '$got'"; fail=$((fail+1)); }
+if command -v oiiotool >/dev/null; then
+  oiiotool --info -v o/outs/two.0000.exr | grep -q 'depth.Z' && ! oiiotool --info -v o/outs/two.0000.exr | grep -q albedo \
+    && oiiotool --info -v o/outs/three.0000.exr | grep -q 'albedo.R' && ! oiiotool --info -v o/outs/three.0000.exr | grep -q depth \
+    && pass=$((pass+1)) || { echo "FAIL each EXR holds its own AOVs only"; fail=$((fail+1)); }
+fi
+rm -rf o/outs
+run "$bin" --quiet render outs.json -o o/outs/only.####.png
+got="$(cd o/outs 2>/dev/null && ls | tr '\n' ' ')"
+[ "$got" = "only.0000.png only.0001.png " ] && pass=$((pass+1)) || { echo "FAIL -o replaces the outputs: wrote '$got'"; fail=$((fail+1)); }
+
 # ---- pose: a frame too far to simulate is refused at once (was: 10^9 frames, a hang)
 run "$bin" pose --pack "$zoo" --entity mobrender:pup --time 1000000 --fps 1000
 expect "pose --time x --fps too far" 2 "is frame 1000000000; at most frame 10000000"
