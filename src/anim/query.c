@@ -49,6 +49,10 @@ static const struct {
     {"is_on_ground", 1.0f}, {"is_alive", 1.0f}, {"model_scale", 1.0f}, {"health", 20.0f},
     {"fuse_time", -1.0f}, {"time_since_last_vibration_detection", -1.0f},
     {"ticks_since_last_kinetic_weapon_hit", -1.0f}, {"structural_integrity", 1.0f}, {"is_breathing", 1.0f},
+    /* the wolf's tail (animation.wolf.tail_default: x = tail_angle · 57.3), in radians: Java's
+     * Wolf.getTailAngle() of an untamed, calm wolf is pi/5 (tame: 0.55 pi at full health,
+     * angry: 1.539); 0 hung the tail straight down under the body [infer] */
+    {"tail_angle", 0.62831853f},
 };
 
 /* Variables the game itself sets (§8 "engine-provided variables", vanilla-stats.md: read but

@@ -290,6 +290,20 @@ static void test_cat_state(void) {
   }
 }
 
+/* query.tail_angle defaults to pi/5 rad, Java's untamed calm wolf: animation.wolf.tail_default
+ * gives tail x = 0.6283185·57.3 = 36.0027°. tail cube (pivot (−1,12,8), x −1..1, y 4..12,
+ * z 7..9; Δ 0 from animation.wolf.setup): offsets dy −8..0, dz −1..1 turn by +36.0027°
+ * (dy' = dy·c + dz·s, dz' = −dy·s + dz·c, c 0.808991, s 0.587818) to y 12 + (−7.0597..0.5878)
+ * = 4.9403..12.5878, z 8 + (−0.8090..5.5116) = 7.1910..13.5116: down and back out of the rump
+ * (at 0 it hung straight down, y 4..12, z 7..9, under the body). */
+static void test_wolf_tail(void) {
+  run r;
+  if (!run_frame0(&r, "minecraft:wolf", NULL, 0)) return;
+  CHECK_NEAR(bone(&r, "tail")->local_rotation[0], 36.0027, 1e-3);
+  CHECK_BOX(&r, "tail", -1, 1, 4.9403f, 12.5878f, 7.1910f, 13.5116f);
+  run_end(&r);
+}
+
 static void test_missing_rc(void) {
   /* a render controller that no pack defines (controller.render.iron_golem in this pack):
    * its layer is the entity's default one, so the golem is not drawn as its cracks alone */
@@ -322,6 +336,7 @@ int main(void) {
     test_missing_rc();
     test_lost_bind_poses();
     test_cat_state();
+    test_wolf_tail();
     scn_pack_close(P);
   }
   mr_diags_fini(&D);
