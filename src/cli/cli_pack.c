@@ -1,6 +1,7 @@
 /* cli_pack.c — what a command that renders or poses a few entities reports of the pack stack:
  * the diagnostics that concern those entities, and one note counting the rest (`info` lists
  * them all). The scene module decides what concerns an entity; printing is main.c's. */
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -34,11 +35,19 @@ void cli_take_pack_diags(cli_ctx *ctx, mr_diags *pd, const scn_pack *pack, const
 
   int nw = unused[MR_WARNING], ne = unused[MR_ERROR];
   if (nw + ne == 0) return;
+  /* each identifier once: two pigs in a scene are one entity ("not used by minecraft:pig, minecraft:pig") */
   char who[200] = "";
   size_t len = 0;
-  for (int i = 0; i < n_ents && i < 3 && len < sizeof who; i++)
-    len += (size_t)snprintf(who + len, sizeof who - len, "%s%s", i ? ", " : "", ents[i]->identifier);
-  if (n_ents > 3 && len < sizeof who) snprintf(who + len, sizeof who - len, " and %d more", n_ents - 3);
+  int distinct = 0;
+  for (int i = 0; i < n_ents; i++) {
+    bool seen = false;
+    for (int k = 0; k < i && !seen; k++) seen = ents[k] == ents[i] || strcmp(ents[k]->identifier, ents[i]->identifier) == 0;
+    if (seen) continue;
+    if (distinct < 3 && len < sizeof who)
+      len += (size_t)snprintf(who + len, sizeof who - len, "%s%s", distinct ? ", " : "", ents[i]->identifier);
+    distinct++;
+  }
+  if (distinct > 3 && len < sizeof who) snprintf(who + len, sizeof who - len, " and %d more", distinct - 3);
   char what[96];
   if (nw && ne)
     snprintf(what, sizeof what, "%d warning%s and %d error%s", nw, nw == 1 ? "" : "s", ne, ne == 1 ? "" : "s");

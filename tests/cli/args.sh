@@ -139,6 +139,12 @@ expect "pose: scene without packs" 3 'nopack.json: error: no resource pack: give
 run "$bin" pose nopack.json --pack "$zoo"
 expect "pose: scene + --pack" 0 '^mobrender:crate  frame 0'
 
+# ---- the note about unused pack diagnostics names each entity once (two of the same said it twice)
+fx="$src/tests/cli/data/unused_pack"
+echo "{ \"packs\": [\"$fx\"], \"entities\": [\"test:clean\", { \"entity\": \"test:clean\", \"position\": [1, 0, 0] }] }" > twins.json
+run "$bin" render twins.json "${g[@]}" -o o/twins.png
+expect "two of one entity" 0 'in pack files not used by test:clean; `mobrender info`' '!test:clean, test:clean'
+
 # ---- eval --bench with no cases (read past its one-element arrays)
 : > none.jsonl
 run "$bin" eval --bench none.jsonl --runs 1
