@@ -15,7 +15,11 @@ static void usage(FILE *f) {
           "  --frame N           the frame to pose (default 0)\n"
           "  -o FILE.obj         output (FILE.mtl and FILE_e<entity>_l<layer>.png beside it)\n"
           "  --pack DIR --entity ID --animation NAME --set query.x=V   as for `mobrender render`\n"
-          "  --help              this text\n");
+          "  --help              this text\n"
+          "\n"
+          "exit codes: 0 written, 2 usage, 3 bad input (scene, entity, a name not ending in .obj,\n"
+          "an unwritable folder; nothing is written), 4 internal or I/O error\n"
+          "documentation: docs/rendering.md\n");
 }
 
 int cmd_export(cli_ctx *ctx, int argc, char **argv) { return rjob_main(ctx, argc, argv, "export", usage); }
