@@ -406,9 +406,12 @@ scn_pack *scn_pack_open_ex(const char *const *dirs, int n_dirs, const scn_pack_o
   for (int i = 0; i < n_dirs; i++) {
     char real[PATH_MAX];
     struct stat st;
-    if (!realpath(dirs[i], real) || stat(real, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    errno = 0;
+    bool found = realpath(dirs[i], real) && stat(real, &st) == 0;
+    if (!found || !S_ISDIR(st.st_mode)) {
+      /* a regular file is "not a folder", not the stale errno of an earlier call */
       mr_error(diags, SCN_E_PACK_OPEN, &(mr_loc){.file = dirs[i]}, "cannot open the pack folder: %s",
-               errno ? strerror(errno) : "not a folder");
+               found ? "not a folder" : (errno ? strerror(errno) : "not found"));
       continue;
     }
     p->roots[p->n_roots] = strdup(real);

@@ -40,11 +40,25 @@ static bool num(sl *S, const cJSON *o, const char *key, float *out) {
   return true;
 }
 
-/* A "seed" number of object o as unsigned; negatives wrap. Range first: converting an
- * out-of-range float is undefined behaviour (found by fuzz_scene). */
-static void seed_value(sl *S, const cJSON *o, float seed, unsigned *out) {
-  if (seed >= -2147483648.0f && seed < 4294967296.0f) *out = (unsigned)(int64_t)seed;
-  else ERR(S, scn_json_get(o, "seed"), "\"seed\" must be between -2147483648 and 4294967295, found %g", seed);
+/* A "seed" number of object o as unsigned: a whole number 0..4294967295 (the schema's range).
+ * Range first: converting an out-of-range float is undefined behaviour (found by fuzz_scene). */
+static void seed_value(sl *S, const cJSON *o, float seed_f, unsigned *out) {
+  (void)seed_f;
+  double seed = scn_json_get(o, "seed")->valuedouble; /* the JSON double: 4294967295 is not a float */
+  if (seed >= 0.0 && seed < 4294967296.0 && seed == (double)(int64_t)seed) *out = (unsigned)(int64_t)seed;
+  else ERR(S, scn_json_get(o, "seed"), "\"seed\" must be a whole number between 0 and 4294967295, found %g", seed);
+}
+
+/* A number that must be at least lo (distances, margins, angles, clamps): errors name the key. */
+static bool num_min(sl *S, const cJSON *o, const char *key, float *out, float lo) {
+  float f;
+  if (!num(S, o, key, &f)) return false;
+  if (!(f >= lo) || f > 3.4e38f) { /* also refuses a double that became inf as a float */
+    ERR(S, scn_json_get(o, key), "\"%s\" must be a finite number ≥ %g, found %g", key, lo, f);
+    return false;
+  }
+  *out = f;
+  return true;
 }
 
 static bool integer(sl *S, const cJSON *o, const char *key, int *out, int min) {
@@ -55,6 +69,18 @@ static bool integer(sl *S, const cJSON *o, const char *key, int *out, int min) {
     return false;
   }
   *out = (int)f;
+  return true;
+}
+
+/* integer() with an upper limit too (the renderer's: spp ≤ 1048576, max_depth ≤ 64). */
+static bool integer_max(sl *S, const cJSON *o, const char *key, int *out, int min, int max) {
+  int v = 0;
+  if (!integer(S, o, key, &v, min)) return false;
+  if (v > max) {
+    ERR(S, scn_json_get(o, key), "\"%s\" must be at most %d, found %d", key, max, v);
+    return false;
+  }
+  *out = v;
   return true;
 }
 
@@ -237,15 +263,19 @@ static void read_camera(sl *S, const cJSON *c, scn_camera *cam) {
   }
   bool pos = vec(S, c, "position", cam->position, 3), tgt = vec(S, c, "target", cam->target, 3);
   if (pos || tgt) cam->auto_frame = false; /* a placed camera is not auto-framed unless asked */
+  if (pos && cam->position[0] == cam->target[0] && cam->position[1] == cam->target[1] &&
+      cam->position[2] == cam->target[2])
+    ERR(S, scn_json_get(c, "position"), "camera \"position\" [%g, %g, %g] is its \"target\": no view direction",
+        cam->position[0], cam->position[1], cam->position[2]);
   boolean(S, c, "auto_frame", &cam->auto_frame);
-  num(S, c, "margin", &cam->margin);
+  num_min(S, c, "margin", &cam->margin, 0);
   if (num(S, c, "fov", &cam->fov_deg) && (cam->fov_deg <= 0 || cam->fov_deg >= 180))
     ERR(S, scn_json_get(c, "fov"), "\"fov\" must be between 0 and 180 degrees, found %g", cam->fov_deg);
   if (num(S, c, "ortho_height", &cam->ortho_height) && cam->ortho_height <= 0)
     ERR(S, scn_json_get(c, "ortho_height"), "\"ortho_height\" must be positive");
   num(S, c, "elevation", &cam->elevation_deg);
   num(S, c, "azimuth", &cam->azimuth_deg);
-  num(S, c, "distance", &cam->distance);
+  num_min(S, c, "distance", &cam->distance, 0);
   const cJSON *tt = scn_json_get(c, "turntable");
   if (cJSON_IsBool(tt)) {
     cam->turntable = cJSON_IsTrue(tt);
@@ -255,7 +285,7 @@ static void read_camera(sl *S, const cJSON *c, scn_camera *cam) {
     integer(S, tt, "frames", &cam->turntable_frames, 1);
     num(S, tt, "elevation", &cam->elevation_deg);
     num(S, tt, "azimuth", &cam->azimuth_deg);
-    num(S, tt, "distance", &cam->distance);
+    num_min(S, tt, "distance", &cam->distance, 0);
   } else if (tt) {
     ERR(S, tt, "\"turntable\" must be true, false or {frames, elevation}, found %s", scn_json_type_name(tt));
   }
@@ -293,7 +323,7 @@ static void read_lights(sl *S, const cJSON *v, scn_scene *s) {
     vec(S, c, "color", L.color, 3);
     if (num(S, c, "intensity", &L.intensity) && L.intensity < 0) ERR(S, scn_json_get(c, "intensity"), "negative intensity");
     vec(S, c, "direction", L.direction, 3);
-    num(S, c, "angle", &L.angle_deg);
+    num_min(S, c, "angle", &L.angle_deg, 0);
     vec(S, c, "position", L.position, 3);
     vec(S, c, "u", L.u, 3);
     vec(S, c, "v", L.v, 3);
@@ -305,6 +335,13 @@ static void read_lights(sl *S, const cJSON *v, scn_scene *s) {
 
 /* "N", "A-B", "A-BxSTEP" (the CLI's forms), a number, or [A, B]. */
 static void read_frames(sl *S, const cJSON *v, scn_render_settings *r) {
+  const cJSON *nums[2] = {cJSON_IsNumber(v) ? v : NULL, NULL};
+  if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 2) nums[0] = v->child, nums[1] = v->child->next;
+  for (int i = 0; i < 2; i++)
+    if (nums[i] && cJSON_IsNumber(nums[i]) && nums[i]->valuedouble != (double)(int64_t)nums[i]->valuedouble) {
+      ERR(S, nums[i], "a frame number must be a whole number, found %g", nums[i]->valuedouble);
+      return;
+    }
   if (cJSON_IsNumber(v)) {
     r->frame_start = r->frame_end = scn_clamp_int(v->valuedouble);
     r->frame_step = 1;
@@ -330,8 +367,10 @@ static void read_frames(sl *S, const cJSON *v, scn_render_settings *r) {
     ERR(S, v, "\"frames\" must be N, \"A-B\" or \"A-BxSTEP\", found %s", scn_json_type_name(v));
     return;
   }
-  if (r->frame_start < 0 || r->frame_end < r->frame_start || r->frame_step < 1)
-    ERR(S, v, "frames %d-%d step %d: need 0 ≤ start ≤ end and step ≥ 1", r->frame_start, r->frame_end, r->frame_step);
+  if (r->frame_start < 0)
+    ERR(S, v, "frame %d is negative: frames count from 0", r->frame_start);
+  else if (r->frame_end < r->frame_start || r->frame_step < 1)
+    ERR(S, v, "frames %d-%d step %d: need start ≤ end and step ≥ 1", r->frame_start, r->frame_end, r->frame_step);
 }
 
 static const char *const k_render[] = {"width", "height", "spp", "max_depth", "look", "seed", "fps", "frames", "clamp",
@@ -347,8 +386,8 @@ static void read_render(sl *S, const cJSON *v, scn_render_settings *r) {
   integer(S, v, "height", &r->height, 1);
   if ((int64_t)r->width * r->height > 16384 * 16384)
     ERR(S, v, "image of %dx%d is larger than the limit of 16384x16384 pixels", r->width, r->height);
-  integer(S, v, "spp", &r->spp, 1);
-  integer(S, v, "max_depth", &r->max_depth, 1);
+  integer_max(S, v, "spp", &r->spp, 1, 1048576);  /* the renderer's limits (E5002 otherwise, without location) */
+  integer_max(S, v, "max_depth", &r->max_depth, 1, 64);
   const char *look = string(S, v, "look");
   if (look) {
     if (scn_json_key_eq(look, "path")) r->look = SCN_LOOK_PATH;
@@ -360,10 +399,11 @@ static void read_render(sl *S, const cJSON *v, scn_render_settings *r) {
   if (num(S, v, "fps", &r->fps) && r->fps <= 0) ERR(S, scn_json_get(v, "fps"), "\"fps\" must be positive");
   const cJSON *fr = scn_json_get(v, "frames");
   if (fr) read_frames(S, fr, r);
-  num(S, v, "clamp", &r->clamp);
+  num_min(S, v, "clamp", &r->clamp, 0);
   boolean(S, v, "ground", &r->ground);
   boolean(S, v, "shadow_catcher", &r->shadow_catcher);
-  num(S, v, "exposure", &r->exposure);
+  if (num(S, v, "exposure", &r->exposure) && !(r->exposure >= -3.4e38f && r->exposure <= 3.4e38f))
+    ERR(S, scn_json_get(v, "exposure"), "\"exposure\" must be a finite number of stops, found %g", r->exposure);
   boolean(S, v, "test_flip_mirror", &r->test_flip_mirror);
 }
 
@@ -503,6 +543,19 @@ bool scn_scene_load(scn_scene *s, const char *path, mr_diags *diags) {
   if (cam) read_camera(&S, cam, &s->camera);
   const cJSON *lights = scn_json_get(root, "lights");
   if (lights) read_lights(&S, lights, s);
+  /* an environment map, like "packs", is relative to the scene file's folder (not to the
+   * directory mobrender runs in); "" (uniform colour) and absolute paths stay as written */
+  for (int i = 0; i < s->n_lights; i++) {
+    const char *m = s->lights[i].env_map;
+    const char *slash = strrchr(path, '/');
+    if (!m || !m[0] || m[0] == '/' || !slash) continue;
+    size_t nd = (size_t)(slash - path) + 1, nm = strlen(m);
+    char *full = mr_arena_alloc(arena, nd + nm + 1, 1);
+    if (!full) continue;
+    memcpy(full, path, nd);
+    memcpy(full + nd, m, nm + 1);
+    s->lights[i].env_map = full;
+  }
   const cJSON *render = scn_json_get(root, "render");
   if (render) read_render(&S, render, &s->render);
   const cJSON *out = scn_json_get(root, "output"), *outs = scn_json_get(root, "outputs");

@@ -80,8 +80,8 @@ static void test_scene(void) {
   mr_diags d;
   scn_scene s;
 
-  /* in range: a negative seed wraps (as the cast did on x86), frames saturate */
-  write_file("scene.json", "{\"render\": {\"seed\": -1, \"frames\": [5, 1e11]}, "
+  /* in range: the largest seed, frames saturate */
+  write_file("scene.json", "{\"render\": {\"seed\": 4294967295, \"frames\": [5, 1e11]}, "
                            "\"entity\": {\"identifier\": \"minecraft:pig\", \"seed\": 7}}");
   mr_diags_init(&d);
   scn_scene_defaults(&s);
@@ -100,9 +100,9 @@ static void test_scene(void) {
   scn_scene_defaults(&s);
   CHECK(!scn_scene_load(&s, path, &d));
   CHECK_INT(d.n_errors, 4);
-  CHECK(has_error_with(&d, "frames -2147483648--2147483648 step 1: need 0"));
-  CHECK(has_error_with(&d, "\"seed\" must be between -2147483648 and 4294967295, found 1e+20"));
-  CHECK(has_error_with(&d, "\"seed\" must be between -2147483648 and 4294967295, found -5e+12"));
+  CHECK(has_error_with(&d, "frame -2147483648 is negative"));
+  CHECK(has_error_with(&d, "\"seed\" must be a whole number between 0 and 4294967295, found 1e+20"));
+  CHECK(has_error_with(&d, "\"seed\" must be a whole number between 0 and 4294967295, found -5e+12"));
   CHECK(has_error_with(&d, "\"width\" must be a whole number"));
   scn_scene_fini(&s);
   mr_diags_fini(&d);

@@ -507,6 +507,15 @@ static void test_malformed(void) {
   const char *none[] = {PACKS "/does-not-exist"};
   CHECK(scn_pack_open(none, 1, &d) == NULL);
   CHECK(d.n_errors == 1 && d.items[0].code == SCN_E_PACK_OPEN);
+  if (d.count) CHECK_MSG(strstr(d.items[0].message, "No such file") != NULL, "%s", d.items[0].message);
+  mr_diags_fini(&d);
+  /* a regular file: "not a folder" (it said "Invalid argument", a stale errno) */
+  mr_diags_init(&d);
+  const char *file[] = {MR_SOURCE_DIR "/tests/scene/test_pack.c"};
+  CHECK(scn_pack_open(file, 1, &d) == NULL);
+  CHECK(d.n_errors == 1 && d.items[0].code == SCN_E_PACK_OPEN);
+  if (d.count) CHECK_MSG(strstr(d.items[0].message, "cannot open the pack folder: not a folder") != NULL, "%s",
+                         d.items[0].message);
   mr_diags_fini(&d);
 }
 

@@ -3,6 +3,8 @@
  * diagnostics, and every scene shipped in scenes/ loading without a warning. */
 #include <dirent.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
 #include <string.h>
 
 #include "check.h"
@@ -86,7 +88,8 @@ static void test_full(void) {
   if (s.n_lights == 3) {
     CHECK(s.lights[0].kind == SCN_LIGHT_SUN && s.lights[0].intensity == 3 && s.lights[0].direction[2] == 3);
     CHECK(s.lights[1].kind == SCN_LIGHT_RECT && s.lights[1].color[2] == 0.8f && s.lights[1].intensity == 1);
-    CHECK(s.lights[2].kind == SCN_LIGHT_ENV && strcmp(s.lights[2].env_map, "sky.exr") == 0);
+    /* relative to the scene file's folder, like "packs" */
+    CHECK(s.lights[2].kind == SCN_LIGHT_ENV && strcmp(s.lights[2].env_map, DATA "/sky.exr") == 0);
   }
   CHECK(s.render.width == 640 && s.render.height == 360 && s.render.spp == 8 && s.render.max_depth == 3);
   CHECK(s.render.look == SCN_LOOK_GAME && s.render.seed == 9 && s.render.fps == 24);
@@ -147,7 +150,7 @@ static void test_bad(void) {
       {3, 39, "\"fov\" must be between 0 and 180 degrees, found 200"},
       {4, 14, "\"width\" must be a whole number ≥ 1, found -3"},
       {4, 27, "\"look\" must be \"path\" or \"game\", found \"cartoon\""},
-      {4, 46, "frames 5-2 step 1: need 0 ≤ start ≤ end and step ≥ 1"},
+      {4, 46, "frames 5-2 step 1: need start ≤ end and step ≥ 1"},
       {4, 63, "\"spp\" must be a whole number ≥ 1, found 1.5"},
       {5, 15, "an output needs \"pattern\", e.g. \"out/pig.####.png\""},
       {5, 67, "unknown AOV \"glow\": use albedo, normal, depth, id or alpha"},
@@ -214,6 +217,71 @@ static void test_default_scene(void) {
   mr_diags_fini(&d);
 }
 
+/* Values docs/scene.schema.json refuses are refused by the loader too, with the key's location
+ * (the CLI's acceptance pass: each of these used to load, or failed later in the renderer with
+ * no file or line). Each case is one scene with one bad value and exactly one error. */
+static void test_limits(void) {
+  static const struct {
+    const char *fragment, *msg;
+  } cases[] = {
+      {"\"render\": {\"frames\": 2.5}", "a frame number must be a whole number, found 2.5"},
+      {"\"render\": {\"frames\": [1, 2.5]}", "a frame number must be a whole number, found 2.5"},
+      {"\"render\": {\"frames\": -2}", "frame -2 is negative: frames count from 0"},
+      {"\"render\": {\"frames\": \"-3-4\"}", "frame -3 is negative"},
+      {"\"render\": {\"seed\": -1}", "\"seed\" must be a whole number between 0 and 4294967295, found -1"},
+      {"\"render\": {\"seed\": 1.5}", "\"seed\" must be a whole number between 0 and 4294967295, found 1.5"},
+      {"\"entity\": {\"entity\": \"minecraft:pig\", \"seed\": -1}", "\"seed\" must be a whole number between 0"},
+      {"\"camera\": {\"distance\": -1}", "\"distance\" must be a finite number ≥ 0, found -1"},
+      {"\"camera\": {\"turntable\": {\"distance\": -1}}", "\"distance\" must be a finite number ≥ 0, found -1"},
+      {"\"camera\": {\"margin\": -2}", "\"margin\" must be a finite number ≥ 0, found -2"},
+      {"\"lights\": [{\"type\": \"sun\", \"angle\": -5}]", "\"angle\" must be a finite number ≥ 0, found -5"},
+      {"\"render\": {\"clamp\": -1}", "\"clamp\" must be a finite number ≥ 0, found -1"},
+      {"\"render\": {\"exposure\": 1e39}", "\"exposure\" must be a finite number of stops"},
+      {"\"render\": {\"max_depth\": 100}", "\"max_depth\" must be at most 64, found 100"},
+      {"\"render\": {\"spp\": 2000000}", "\"spp\" must be at most 1048576, found 2000000"},
+      {"\"camera\": {\"position\": [0, 1, 0], \"target\": [0, 1, 0]}", "camera \"position\" [0, 1, 0] is its \"target\""},
+  };
+  char path[64];
+  snprintf(path, sizeof path, "/tmp/mr_test_scenefile_%d.json", (int)getpid());
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    FILE *f = fopen(path, "w");
+    CHECK(f != NULL);
+    if (!f) return;
+    bool has_entity = strncmp(cases[i].fragment, "\"entity\"", 8) == 0;
+    fprintf(f, "{%s%s}", has_entity ? "" : "\"entity\": \"minecraft:pig\", ", cases[i].fragment);
+    fclose(f);
+    mr_diags d;
+    mr_diags_init(&d);
+    scn_scene s;
+    scn_scene_defaults(&s);
+    CHECK_MSG(!scn_scene_load(&s, path, &d), "%s loads", cases[i].fragment);
+    CHECK_MSG(d.n_errors == 1, "%s: %d errors", cases[i].fragment, d.n_errors);
+    const mr_diag *g = find_msg(&d, cases[i].msg);
+    CHECK_MSG(g != NULL && g->line == 1 && g->col > 1, "%s: no \"%s\" with a location (%s)", cases[i].fragment,
+              cases[i].msg, d.count ? d.items[0].message : "no diagnostic");
+    scn_scene_fini(&s);
+    mr_diags_fini(&d);
+  }
+  /* the limits themselves are fine */
+  FILE *f = fopen(path, "w");
+  if (f) {
+    fprintf(f, "{\"entity\": \"minecraft:pig\", \"render\": {\"spp\": 1048576, \"max_depth\": 64, \"seed\": 0, "
+               "\"clamp\": 0, \"frames\": [0, 3]}, \"camera\": {\"distance\": 0, \"margin\": 0}, "
+               "\"lights\": [{\"type\": \"sun\", \"angle\": 0}]}");
+    fclose(f);
+    mr_diags d;
+    mr_diags_init(&d);
+    scn_scene s;
+    scn_scene_defaults(&s);
+    CHECK(scn_scene_load(&s, path, &d));
+    CHECK_INT(d.n_errors, 0);
+    CHECK(s.render.spp == 1048576 && s.render.max_depth == 64 && s.render.frame_end == 3);
+    scn_scene_fini(&s);
+    mr_diags_fini(&d);
+  }
+  remove(path);
+}
+
 int main(void) {
   test_minimal();
   test_full();
@@ -221,5 +289,6 @@ int main(void) {
   test_bad();
   test_shipped();
   test_default_scene();
+  test_limits();
   return check_summary("scene.scenefile");
 }
