@@ -137,6 +137,16 @@ int cli_usage_error(cli_ctx *ctx, const char *cmd, const char *fmt, ...) {
 
 int cli_exit_for_diags(const cli_ctx *ctx) { return ctx->diags.n_errors ? MR_EXIT_INPUT : MR_EXIT_OK; }
 
+/* Results that never reached stdout (a full disk, /dev/full, a closed pipe) are a failure. */
+static int stdout_checked(int rc) {
+  fflush(stdout);
+  if (ferror(stdout)) {
+    fprintf(stderr, "mobrender: error writing standard output\n");
+    if (rc == MR_EXIT_OK) rc = MR_EXIT_INTERNAL;
+  }
+  return rc;
+}
+
 /* ---- entry ---------------------------------------------------------------------------- */
 
 int main(int argc, char **argv) {
@@ -174,15 +184,15 @@ int main(int argc, char **argv) {
       /* `mobrender help CMD` = `mobrender CMD --help` */
       char *hv[] = {argv[2], "--help", NULL};
       for (int i = 0; i < N_COMMANDS; i++)
-        if (strcmp(commands[i].name, argv[2]) == 0) return commands[i].fn(&ctx, 2, hv);
+        if (strcmp(commands[i].name, argv[2]) == 0) return stdout_checked(commands[i].fn(&ctx, 2, hv));
       return cli_usage_error(&ctx, NULL, "unknown command '%s'", argv[2]);
     }
     print_help(stdout);
-    return MR_EXIT_OK;
+    return stdout_checked(MR_EXIT_OK);
   }
   if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0) {
     printf("mobrender %s\n", MR_VERSION);
-    return MR_EXIT_OK;
+    return stdout_checked(MR_EXIT_OK);
   }
   if (cmd[0] == '-') return cli_usage_error(&ctx, NULL, "unknown option '%s'", cmd);
   for (int i = 0; i < N_COMMANDS; i++) {
@@ -193,12 +203,7 @@ int main(int argc, char **argv) {
       cli_report(&ctx);
       cli_summary(&ctx);
       mr_diags_fini(&ctx.diags);
-      fflush(stdout);
-      if (ferror(stdout)) {
-        fprintf(stderr, "mobrender: error writing standard output\n");
-        if (rc == MR_EXIT_OK) rc = MR_EXIT_INTERNAL;
-      }
-      return rc;
+      return stdout_checked(rc);
     }
   }
   return cli_usage_error(&ctx, NULL, "unknown command '%s'", cmd);

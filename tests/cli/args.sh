@@ -158,5 +158,14 @@ expect "diff: a frame on neither side" 1 'missing on both sides' 'no such file \
 run "$bin" diff nowhere/ .
 expect "diff: a folder that does not exist" 3 '^nowhere/: error: no such folder \[E6001\]$' '!UNREADABLE'
 
+# ---- output lost on stdout is a failure for the top-level --help / --version too (they exited 0)
+if [ -w /dev/full ]; then
+  for a in --help --version "help diff"; do
+    # shellcheck disable=SC2086
+    "$bin" $a > /dev/full 2> err.txt; rc=$?; out="$(cat err.txt)"
+    expect "$a > /dev/full" 4 'error writing standard output'
+  done
+fi
+
 echo "cli.args: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
