@@ -81,7 +81,8 @@ static const struct option rjob_long_options[] = {
 
 static const char rjob_options_help[] =
     "  --pack DIR          resource pack (repeatable; later packs override earlier ones)\n"
-    "  --entity ID         entity identifier (with --pack), or the scene entity's name\n"
+    "  --entity ID         the scene's entities of that name or identifier; with --pack and no\n"
+    "                      such entity in the scene (or no scene): a client entity identifier\n"
     "  --animation NAME    play this animation instead of the entity's own list (repeatable)\n"
     "  --set NAME=VALUE    query.x / variable.x input (repeatable), e.g. --set query.is_baby=1\n"
     "  --frames SPEC       frames: N, A-B, A-BxSTEP, or a comma list (10,20,30)\n"
@@ -388,8 +389,13 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
       fclose(sf);
     }
   }
-  /* the entities to render */
-  if (!scene_path || (j->n_packs > 0 && j->entity)) {
+  /* the entities to render: with a scene, --entity picks the scene's entities of that name or
+   * identifier; only when none matches and --pack is given is it an identifier of its own */
+  bool entity_in_scene = false;
+  for (int i = 0; scene_path && j->entity && i < scene.n_entities && !entity_in_scene; i++)
+    entity_in_scene = (scene.entities[i].name && strcmp(scene.entities[i].name, j->entity) == 0) ||
+                      (scene.entities[i].identifier && strcmp(scene.entities[i].identifier, j->entity) == 0);
+  if (!scene_path || (j->n_packs > 0 && j->entity && !entity_in_scene)) {
     if (!j->entity) {
       rc = cli_usage_error(ctx, j->cmd, "--pack needs --entity ID");
       goto done;

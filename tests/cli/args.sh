@@ -80,6 +80,11 @@ expect "--shard with a blank" 2 "--shard expects K/N"
 run "$bin" render "$scene" "${g[@]}" --entity nobody -o o/a.#.png
 expect "--entity not in the scene" 3 "crate.json: error: no entity named 'nobody' in the scene"
 nothing_in "no image after refused values" o
+# with a scene and --pack, --entity still picks a scene entity by name (it was taken as an identifier)
+run "$bin" --quiet render "$scene" --pack "$zoo" --entity open "${g[@]}" -o o/open.png
+expect "scene + --pack + --entity NAME" 0
+[ -f o/open.png ] && pass=$((pass+1)) || { echo "FAIL scene + --pack + --entity NAME: no image"; fail=$((fail+1)); }
+rm -f o/open.png
 
 # ---- output names and folders: refused before any work, nothing created
 run "$bin" render "$scene" "${g[@]}" -o o/sub/a.#.jpg
