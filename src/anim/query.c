@@ -71,7 +71,9 @@ static const char *const engine_vars[] = {
     "fp_melee_spear_use_item_position_z", "fp_melee_spear_use_item_rotation_y",
     "fp_melee_spear_use_item_rotation_z", "gliding_speed_value", "glow_alpha", "goat_has_left_horn",
     "goat_has_right_horn", "has_target", "has_trim", "is_brandishing_spear", "is_dyed", "is_enchanted",
-    "is_first_person", "is_holding_left", "is_holding_spyglass", "is_horizontal_splitscreen", "is_paperdoll",
+    "is_first_person", "is_holding_left",
+    "is_holding_right", /* humanoids read it unassigned (only the player's script sets it) */
+    "is_holding_spyglass", "is_horizontal_splitscreen", "is_paperdoll",
     "is_patterned", "is_sneaking", "is_tooting_goat_horn", "is_using_brush", "is_using_vr",
     "is_vertical_splitscreen", "ischarging", "isflashing", "isholdingitem", "jump_rotation", "left_arm_swim_amount",
     "leftarmswim_amount", "liedownamount", "liedownamounttail", "lieonplayer", "map_face_icon", "offer_flower_tick",
@@ -84,6 +86,7 @@ static const char *const engine_vars[] = {
     "tp_melee_spear_attack_arm_rotation_x", "tp_melee_spear_attack_attachable_position_z",
     "tp_melee_spear_attack_item_rotation_x", "trim_path", "tropicalfish.base", "tropicalfish.pattern",
     "use_baby_geo", "use_blinking_animation", "use_item_interval_progress", "use_item_startup_progress",
+    "wing_flap", /* the chicken's animations read it; only the old chicken.v1.0 entity computes it */
 };
 
 static int cmp_name(const void *key, const void *item) { return strcmp((const char *)key, *(const char *const *)item); }

@@ -304,6 +304,22 @@ static void test_wolf_tail(void) {
   run_end(&r);
 }
 
+/* Engine-provided variables that vanilla entities read without assigning: the humanoids'
+ * variable.is_holding_right (skeleton, stray, zombie, …: `is_holding_right ? … : 0`) and the
+ * chicken's variable.wing_flap start at 0, so their frame 0 has no "read before assignment"
+ * warning (the values, 0, are what an unset read gave). */
+static void test_engine_vars(void) {
+  static const char *const ids[] = {"minecraft:skeleton", "minecraft:chicken", "minecraft:copper_golem",
+                                    "minecraft:allay"};
+  for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++) {
+    run r;
+    if (!run_frame0(&r, ids[i], NULL, 0)) continue;
+    CHECK_MSG(anim_instance_diag_warnings(r.inst) == 0, "%s: %u warnings", ids[i],
+              (unsigned)anim_instance_diag_warnings(r.inst));
+    run_end(&r);
+  }
+}
+
 static void test_missing_rc(void) {
   /* a render controller that no pack defines (controller.render.iron_golem in this pack):
    * its layer is the entity's default one, so the golem is not drawn as its cracks alone */
@@ -337,6 +353,7 @@ int main(void) {
     test_lost_bind_poses();
     test_cat_state();
     test_wolf_tail();
+    test_engine_vars();
     scn_pack_close(P);
   }
   mr_diags_fini(&D);
