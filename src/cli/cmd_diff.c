@@ -96,6 +96,17 @@ static bool exists(const char *p) {
   return stat(p, &st) == 0;
 }
 
+/* img_read, but only of a regular file: a FIFO without a writer blocked the run for ever, and
+ * a device or folder is no image either */
+static bool read_image(const char *p, img_buf *out, char *err, size_t n) {
+  struct stat st;
+  if (stat(p, &st) == 0 && !S_ISREG(st.st_mode)) {
+    snprintf(err, n, "%s: not a regular file (%s)", p, S_ISDIR(st.st_mode) ? "a folder" : S_ISFIFO(st.st_mode) ? "a FIFO" : "a device or socket");
+    return false;
+  }
+  return img_read(p, false, out, err, n);
+}
+
 static const char *base_name(const char *p) {
   const char *s = strrchr(p, '/');
   return s ? s + 1 : p;
@@ -552,7 +563,7 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
              !have_new ? (have_ref ? "new image" : "new image nor reference") : "reference");
   }
   if (have_new || !r->multi) {
-    ok_new = img_read(c->new_path, false, &na, err, sizeof err);
+    ok_new = read_image(c->new_path, &na, err, sizeof err);
     if (!ok_new) {
       c->v = V_UNREADABLE;
       snprintf(c->msg, sizeof c->msg, "cannot read the new image: %.400s", err);
@@ -560,7 +571,7 @@ static void compare_case(diff_run *r, diff_case *c, int idx) {
     }
   }
   if (have_ref || !r->multi) {
-    ok_ref = img_read(c->ref_path, false, &rb, err, sizeof err);
+    ok_ref = read_image(c->ref_path, &rb, err, sizeof err);
     if (!ok_ref) {
       size_t l = c->v == V_UNREADABLE ? strlen(c->msg) : 0; /* keep the new image's message */
       c->v = V_UNREADABLE;

@@ -564,6 +564,17 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
                  .last_pct = -1};
   o.progress = progress_tiles;
   o.progress_user = &pg;
+  /* an environment map that is a FIFO (or a device) would block the image reader for ever */
+  for (int i = 0; i < n_lights; i++) {
+    struct stat st;
+    const char *m = lp[i].kind == SCN_LIGHT_ENV ? lp[i].env_map : NULL;
+    if (m && *m && stat(m, &st) == 0 && !S_ISREG(st.st_mode)) {
+      mr_loc loc = {.file = m};
+      mr_error(d, RT_E_ENV_MAP, &loc, "environment map is not a regular file");
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
+  }
   r = rt_renderer_create(&o, lp, n_lights, d);
   if (!r) {
     rc = MR_EXIT_INPUT;

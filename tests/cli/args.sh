@@ -172,5 +172,12 @@ if [ -w /dev/full ]; then
   done
 fi
 
+# ---- a FIFO given as an image blocked for ever (no writer); now it is refused at once
+mkfifo pipe.png
+run "$bin" diff pipe.png ref.0000.png
+expect "diff: a FIFO" 3 'pipe.png: error: cannot read image: pipe.png: not a regular file \(a FIFO\)'
+run "$bin" render "$scene" --size 16x16 --env pipe.png -o o/env.png
+expect "render --env FIFO" 3 'pipe.png: error: environment map is not a regular file'
+
 echo "cli.args: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]
