@@ -354,7 +354,7 @@ static int pose_main(cli_ctx *ctx, int argc, char **argv, scn_override *sets, in
       break;
     case 'f':
       frame = (int)strtol(optarg, &end, 10);
-      if (end == optarg || *end || frame < 0 || frame > POSE_MAX_FRAME)
+      if (end == optarg || *end || !(optarg[0] >= '0' && optarg[0] <= '9') || frame < 0 || frame > POSE_MAX_FRAME)
         return cli_usage_error(ctx, "pose", "--frame expects a frame number 0..%d, got '%s'", POSE_MAX_FRAME, optarg);
       have_frame = true;
       break;

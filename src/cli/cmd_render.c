@@ -596,6 +596,13 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
       rc = MR_EXIT_INPUT;
       goto done;
     }
+    struct stat st;
+    if (stat(first, &st) == 0 && S_ISDIR(st.st_mode)) { /* the rename after rendering would fail */
+      mr_loc loc = {.file = first};
+      mr_error(d, RT_E_OUTPUT, &loc, "the output is an existing folder: give a file name pattern");
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
     /* a folder that exists but takes no file (read-only file system, /proc, root's access()
      * says yes) is found by creating a file in it, not after the first frame has rendered */
     if (mkdirs_for(first) != 0 || probe_writable(first) != 0) {
@@ -713,12 +720,14 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
       rc = MR_EXIT_INTERNAL;
       goto done;
     }
-    if (j->export_obj) {
-      if (mkdirs_for(pattern) != 0 || !rt_renderer_export_obj(r, pattern, d)) {
+    if (j->export_obj) { /* -o posed.####.obj: the frame number, as the up-front check expanded it */
+      char obj[PATH_MAX];
+      if (!rt_pattern_expand(pattern, frame, false, obj, sizeof obj) || mkdirs_for(obj) != 0 ||
+          !rt_renderer_export_obj(r, obj, d)) {
         rc = MR_EXIT_INTERNAL;
         goto done;
       }
-      if (!ctx->quiet) fprintf(stderr, "exported frame %d: %s (%d quads)\n", frame, pattern, rt_renderer_stats(r)->n_quads);
+      if (!ctx->quiet) fprintf(stderr, "exported frame %d: %s (%d quads)\n", frame, obj, rt_renderer_stats(r)->n_quads);
       break;
     }
     rt_camera cam;

@@ -93,10 +93,18 @@ expect "jpg output" 3 "use a .png or .exr name"
 run "$bin" export "$scene" -o o/sub/x.txt
 expect "export .txt" 3 "use a FILE.obj name"
 [ ! -e o/sub ] && pass=$((pass+1)) || { echo "FAIL export: a refused name created o/sub"; fail=$((fail+1)); }
+mkdir o/taken.png
+run "$bin" render "$scene" "${g[@]}" -o o/taken.png
+expect "output name is a folder" 3 'o/taken.png: error: the output is an existing folder' '!^frame 0'
+rmdir o/taken.png
 run "$bin" render "$scene" "${g[@]}" -o /proc/mobrender-test.#.png
 expect "unwritable folder (also as root)" 3 "the output folder cannot be created or written" '!^frame 0'
 run "$bin" export "$scene" --frame 1 -o /proc/mobrender-test.obj
 expect "export into an unwritable folder" 3 "the output folder cannot be created or written" '!exported'
+run "$bin" --quiet export "$scene" --frame 3 -o 'o/posed.####.obj'
+expect "export -o with #" 0
+[ -f o/posed.0003.obj ] && [ -f o/posed.0003.mtl ] && pass=$((pass+1)) || { echo "FAIL export -o with #: $(ls o)"; fail=$((fail+1)); }
+rm -f o/posed*
 run "$bin" --quiet render "$scene" "${g[@]}" --frames 0-1 -o 'o/f####/x.png'
 expect "# in a folder name" 0
 [ -f o/f0000/x.png ] && [ -f o/f0001/x.png ] && pass=$((pass+1)) || { echo "FAIL # in a folder name: $(find o)"; fail=$((fail+1)); }
