@@ -455,15 +455,18 @@ static bool heat(const diff_run *r, const img_buf *a, const img_buf *b, int c0, 
   return img_diff_heat(a, b, c0, c1, s, out, err, errsize);
 }
 
+static bool ends_with_slash(const char *p);
+
 static const char *diff_image_path(diff_run *r, const diff_case *c) {
   const char *o = r->o.diff_image;
-  if (!r->multi) return o;
+  /* one pair: OUT is the file, unless it is a folder (existing, or written with a final /) */
+  if (!r->multi && !is_dir(o) && !ends_with_slash(o)) return o;
   frame_pattern fp;
-  if (c->frame >= 0 && parse_pattern(o, &fp)) return pattern_path(&r->arena, &fp, c->frame);
+  if (r->multi && c->frame >= 0 && parse_pattern(o, &fp)) return pattern_path(&r->arena, &fp, c->frame);
   /* a folder: <name without extension>.diff.png */
   const char *dot = strrchr(c->name, '.');
   int stem = dot ? (int)(dot - c->name) : (int)strlen(c->name);
-  return fmt_str(&r->arena, "%s/%.*s.diff.png", o, stem, c->name);
+  return fmt_str(&r->arena, "%s%s%.*s.diff.png", o, ends_with_slash(o) ? "" : "/", stem, c->name);
 }
 
 static void safe_name(char *dst, size_t n, const char *s) {

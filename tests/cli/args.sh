@@ -168,6 +168,10 @@ expect "eval --bench empty" 3 'no cases to time'
 cp ref.0000.png new.0000.png
 run "$bin" diff 'new.####.png' 'ref.####.png' --frames 0-1
 expect "diff: a frame on neither side" 1 'missing on both sides' 'no such file \(new image nor reference\)' '!both images is missing'
+# --diff-image FOLDER/ for one pair: the folder gets NAME.diff.png (it was taken as a file name: error)
+run "$bin" diff new.0000.png ref.0000.png --diff-image heat/
+expect "diff --diff-image DIR/ for one pair" 0 '!error'
+[ -f heat/new.0000.diff.png ] && pass=$((pass+1)) || { echo "FAIL --diff-image heat/: $(ls heat 2>&1)"; fail=$((fail+1)); }
 run "$bin" diff nowhere/ .
 expect "diff: a folder that does not exist" 3 '^nowhere/: error: no such folder \[E6001\]$' '!UNREADABLE'
 
