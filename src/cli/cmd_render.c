@@ -596,6 +596,15 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
       rc = MR_EXIT_INPUT;
       goto done;
     }
+    /* the image goes through ".NAME.tmp-PID-N" beside it (img_write): both must fit NAME_MAX */
+    const char *base = strrchr(first, '/');
+    base = base ? base + 1 : first;
+    if (strlen(base) + 32 > 255) {
+      mr_loc loc = {.file = first};
+      mr_error(d, RT_E_OUTPUT, &loc, "the file name is too long (%zu characters; at most %d)", strlen(base), 255 - 32);
+      rc = MR_EXIT_INPUT;
+      goto done;
+    }
     struct stat st;
     if (stat(first, &st) == 0 && S_ISDIR(st.st_mode)) { /* the rename after rendering would fail */
       mr_loc loc = {.file = first};

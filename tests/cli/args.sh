@@ -93,6 +93,9 @@ expect "jpg output" 3 "use a .png or .exr name"
 run "$bin" export "$scene" -o o/sub/x.txt
 expect "export .txt" 3 "use a FILE.obj name"
 [ ! -e o/sub ] && pass=$((pass+1)) || { echo "FAIL export: a refused name created o/sub"; fail=$((fail+1)); }
+long="$(printf 'n%.0s' $(seq 300))"
+run "$bin" render "$scene" "${g[@]}" -o "o/$long.png"
+expect "a file name over NAME_MAX" 3 'the file name is too long \(304 characters; at most 223\)' '!^frame 0'
 mkdir o/taken.png
 run "$bin" render "$scene" "${g[@]}" -o o/taken.png
 expect "output name is a folder" 3 'o/taken.png: error: the output is an existing folder' '!^frame 0'
