@@ -55,6 +55,17 @@ static const struct {
     {"tail_angle", 0.62831853f},
 };
 
+/* Inputs whose default depends on the entity. The slime's and magma cube's query.variant is their
+ * size (the game's minecraft:variant 1, 2 or 4; their scaleX/Y/Z scripts multiply by it, so 0
+ * scaled them to nothing): 1, the small one (the shape is the same at every size). [infer] */
+static const struct {
+  const char *entity, *name;
+  float value;
+} entity_defaults[] = {
+    {"minecraft:slime", "variant", 1.0f},
+    {"minecraft:magma_cube", "variant", 1.0f},
+};
+
 /* Variables the game itself sets (§8 "engine-provided variables", vanilla-stats.md: read but
  * never assigned by any pack script): they start as 0 instead of unset, so reading them is not
  * a warning. `historical_frame_*` (ender dragon) by prefix. Names without "variable.". */
@@ -388,6 +399,10 @@ bool anim_queries_build(anim_instance *I, const scn_override *ov, int n_ov) {
     }
     for (size_t k = 0; k < sizeof nonzero_defaults / sizeof nonzero_defaults[0]; k++)
       if (strcmp(nm, nonzero_defaults[k].name) == 0) I->qval[id] = nonzero_defaults[k].value;
+    for (size_t k = 0; k < sizeof entity_defaults / sizeof entity_defaults[0]; k++)
+      if (I->entity && I->entity->identifier && strcasecmp(I->entity->identifier, entity_defaults[k].entity) == 0 &&
+          strcmp(nm, entity_defaults[k].name) == 0)
+        I->qval[id] = entity_defaults[k].value;
     I->qtab[id] = fn ? fn : q_unknown;
   }
   I->q_speed = mol_symtab_find_query(I->syms, "query.modified_move_speed");

@@ -320,6 +320,31 @@ static void test_engine_vars(void) {
   }
 }
 
+/* The slime's and magma cube's query.variant (their size) defaults to 1: scaleX/Y/Z =
+ * bounce·variant, 1/bounce·variant with bounce = 1/(squish/(variant·0.5 + 1) + 1) = 1 at
+ * squish 0, so the model scale is (1, 1, 1) (it was 0: nothing to draw); a given size still wins. */
+static void test_slime_size(void) {
+  static const char *const ids[] = {"minecraft:slime", "minecraft:magma_cube"};
+  for (size_t i = 0; i < 2; i++) {
+    run r;
+    if (!run_frame0(&r, ids[i], NULL, 0)) continue;
+    for (int k = 0; k < 3; k++) CHECK_NEAR(r.fr.layers[0].model_scale[k], 1.0, 1e-6);
+    run_end(&r);
+  }
+  scn_override big[1] = {{"query.variant", 4.0f, NULL}};
+  run r;
+  if (run_frame0(&r, "minecraft:slime", big, 1)) {
+    for (int k = 0; k < 3; k++) CHECK_NEAR(r.fr.layers[0].model_scale[k], 4.0, 1e-6);
+    run_end(&r);
+  }
+  /* not for other entities: the axolotl's query.variant stays 0 (Array.skins[0] = lucy) */
+  if (run_frame0(&r, "minecraft:axolotl", NULL, 0)) {
+    CHECK(r.fr.layers[0].n_textures >= 1 && r.fr.layers[0].textures[0] &&
+          strstr(r.fr.layers[0].textures[0]->ref, "lucy") != NULL);
+    run_end(&r);
+  }
+}
+
 static void test_missing_rc(void) {
   /* a render controller that no pack defines (controller.render.iron_golem in this pack):
    * its layer is the entity's default one, so the golem is not drawn as its cracks alone */
@@ -354,6 +379,7 @@ int main(void) {
     test_cat_state();
     test_wolf_tail();
     test_engine_vars();
+    test_slime_size();
     scn_pack_close(P);
   }
   mr_diags_fini(&D);
