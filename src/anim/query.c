@@ -324,6 +324,15 @@ static const struct {
   const char *name, *value;
 } property_defaults[] = {
     {"minecraft:climate_variant", "temperate"},
+    /* the other enum properties vanilla scripts compare with strings, at the value a newly spawned
+     * mob has: unset (0) matched none of the strings, so the armadillo was rolled up (`!= 'unrolled'`),
+     * the copper golem oxidized (index 3 = neither 'unoxidized', 'exposed' nor 'weathered') with its
+     * walk and idle controllers off (`== 'none'`), and the sulfur cube carried an absorbed block
+     * (`!= 'none'`) [infer] */
+    {"minecraft:armadillo_state", "unrolled"},
+    {"minecraft:oxidation_level", "unoxidized"},
+    {"minecraft:chest_interaction", "none"},
+    {"minecraft:sulfur_cube_archetype", "none"},
 };
 #define N_PROPERTY_DEFAULTS ((int)(sizeof property_defaults / sizeof property_defaults[0]))
 

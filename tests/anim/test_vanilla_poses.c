@@ -345,6 +345,40 @@ static void test_slime_size(void) {
   }
 }
 
+/* Enum entity properties read with string compares default to a new mob's value (like
+ * climate_variant): the armadillo is 'unrolled' (controller.animation.armadillo.roll_up stays in
+ * default; unset it was `!= 'unrolled'` → roll_up), the copper golem 'unoxidized' (its
+ * pre_animation's index 0 → textures/entity/copper_golem/copper_golem, unset index 3 → …_oxidized)
+ * with chest_interaction 'none' (walk/idle controllers on), and the sulfur cube's archetype 'none'
+ * (its inner cube visible: part_visibility `!has_absorbed_block`). */
+static void test_property_defaults(void) {
+  run r;
+  if (run_frame0(&r, "minecraft:armadillo", NULL, 0)) {
+    CHECK_STR(ctrl_state(&r, "controller.animation.armadillo.roll_up"), "default");
+    run_end(&r);
+  }
+  if (run_frame0(&r, "minecraft:copper_golem", NULL, 0)) {
+    const char *tex = "";
+    for (int l = 0; l < r.fr.n_layers; l++)
+      if (r.fr.layers[l].rc && strcmp(r.fr.layers[l].rc->identifier, "controller.render.copper_golem") == 0 &&
+          r.fr.layers[l].n_textures > 0 && r.fr.layers[l].textures[0])
+        tex = r.fr.layers[l].textures[0]->ref;
+    CHECK_STR(tex, "textures/entity/copper_golem/copper_golem");
+    CHECK_STR(ctrl_state(&r, "controller.animation.copper_golem.idle"), "default");
+    run_end(&r);
+  }
+  if (run_frame0(&r, "minecraft:sulfur_cube", NULL, 0)) {
+    CHECK(bone(&r, "sulfur_cube")->visible);
+    run_end(&r);
+  }
+  /* a property the caller sets still wins */
+  scn_override rolled[1] = {{"query.property('minecraft:armadillo_state')", 0.0f, "rolled_up"}};
+  if (run_frame0(&r, "minecraft:armadillo", rolled, 1)) {
+    CHECK_STR(ctrl_state(&r, "controller.animation.armadillo.roll_up"), "roll_up");
+    run_end(&r);
+  }
+}
+
 static void test_missing_rc(void) {
   /* a render controller that no pack defines (controller.render.iron_golem in this pack):
    * its layer is the entity's default one, so the golem is not drawn as its cracks alone */
@@ -380,6 +414,7 @@ int main(void) {
     test_wolf_tail();
     test_engine_vars();
     test_slime_size();
+    test_property_defaults();
     scn_pack_close(P);
   }
   mr_diags_fini(&D);
