@@ -224,7 +224,11 @@ bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
       float m[16];
       mat_mul(f->entity_to_world, ab->world, m);
       int kind = ANIM_MAT_ALPHATEST;
-      if (ab->material >= 0 && ab->material < L->n_materials) kind = (int)L->materials[ab->material].kind;
+      bool mat_cull = false; /* the material culls back faces (§9: entity, emissive, change colour) */
+      if (ab->material >= 0 && ab->material < L->n_materials) {
+        kind = (int)L->materials[ab->material].kind;
+        mat_cull = L->materials[ab->material].cull_back;
+      }
       if (kind < 0 || kind >= ANIM_MAT_KINDS) kind = ANIM_MAT_ALPHATEST;
       for (int ci = gb->first_cube; ci < gb->first_cube + gb->n_cubes; ci++) {
         const geo_cube *c = &g->cubes[ci];
@@ -260,8 +264,16 @@ bool rt_mesh_build(rt_slot *s, const anim_frame *f) {
           q.layer = (uint16_t)l;
           q.bone = (int16_t)b;
           q.kind = (uint8_t)kind;
-          if (plane) q.flags |= RT_QF_CULL | RT_QF_PLANE;
-          bool filt = plane || (kind_needs_alpha(kind) && !rect_all_pass(tex0, &q));
+          /* a plane's two coincident faces are one-sided, so each side shows its own texture; a
+           * plane with one face (per-face UV: arrow, fireball, experience orb) shows it from both
+           * sides, unless its material culls back faces as the game does */
+          bool one_sided = false;
+          if (plane) {
+            float opos[4][3], ouv[4][2], onb[3];
+            one_sided = mat_cull || geo_cube_face_b(g, gb, c, (geo_face_id)(fi ^ 1), opos, ouv, onb);
+            q.flags |= RT_QF_PLANE | (one_sided ? RT_QF_CULL : 0);
+          }
+          bool filt = one_sided || (kind_needs_alpha(kind) && !rect_all_pass(tex0, &q));
           if (filt) q.flags |= RT_QF_FILTER;
           bool oom = false;
           if (filt && cut_out(s, tex0, &q, cw, &oom)) {
