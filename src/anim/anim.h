@@ -105,6 +105,11 @@ typedef struct anim_frame {
 typedef struct anim_options {
   const scn_scene_entity *placement; /* may be NULL: origin, yaw 0, no overrides */
   float fps;                         /* simulation step = 1/fps; default 20 */
+  /* query.camera_rotation(0 / 1) of frame `frame`: the camera's pitch and yaw in degrees, the
+   * game's convention (pitch > 0 looks down; yaw 0 looks toward +Z, 90 toward −X). NULL: 0, 0.
+   * A function of the frame, so frame N alone still equals frame N of a sequence. */
+  void (*camera_rotation)(void *user, int frame, float rot[2]);
+  void *camera_user;
 } anim_options;
 
 typedef struct anim_instance anim_instance;

@@ -87,6 +87,8 @@ struct anim_instance {
   const scn_pack *pack;
   const scn_entity *entity;
   const scn_scene_entity *placement;
+  void (*camera_fn)(void *user, int frame, float rot[2]); /* anim_options.camera_rotation */
+  void *camera_user;
   mol_symtab *syms;
   float fps, dt;
   uint64_t seed;

@@ -397,6 +397,8 @@ anim_instance *anim_instance_create_syms(const scn_pack *pack, mol_symtab *syms,
   I->entity = entity;
   I->diags = diags;
   I->placement = opts ? opts->placement : NULL;
+  I->camera_fn = opts ? opts->camera_rotation : NULL;
+  I->camera_user = opts ? opts->camera_user : NULL;
   I->fps = opts && opts->fps > 0 && isfinite(opts->fps) ? opts->fps : 20.0f;
   I->dt = 1.0f / I->fps;
   I->syms = syms;
@@ -934,6 +936,7 @@ bool anim_instance_frame(anim_instance *I, int frame, mr_arena *frame_arena, ani
   I->frame_warnings = 0;
   if (frame < 0) frame = 0;
   simulate_to(I, frame);
+  I->ev.frame = frame; /* the output pass reads this frame's inputs (query.camera_rotation) */
   /* output passes must not change the simulated state */
   bool restore = (I->channel_side_effects || I->rc_side_effects) && I->vars.count > 0;
   if (restore) memcpy(I->vars_scratch, I->vars.slots, sizeof(mol_value) * (size_t)I->vars.count);

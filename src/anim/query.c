@@ -284,6 +284,20 @@ static mol_value q_root_locator(void *user, const mol_call *c) {
       return mol_num(g->locators[i].offset[axis]);
   return mol_num(0.0f);
 }
+/* query.camera_rotation(axis): the frame's camera pitch (0) and yaw (1), from the caller
+ * (anim_options.camera_rotation); a per-argument input (query.camera_rotation(1) = 90) wins,
+ * a plain one replaces the handler (q_value) as for any computed query. */
+static mol_value q_camera_rotation(void *user, const mol_call *c) {
+  anim_instance *I = inst_of(user);
+  if (c->nargs < 1 || c->args[0].kind != MOL_NUM) return mol_num(0.0f);
+  for (int i = 0; i < I->n_call_ov; i++)
+    if (I->call_ov[i].qid == c->query_id && !I->call_ov[i].arg_str && I->call_ov[i].arg_num == c->args[0].num)
+      return I->call_ov[i].value;
+  float rot[2] = {0, 0};
+  if (I->camera_fn) I->camera_fn(I->camera_user, I->ev.frame, rot);
+  int axis = (int)c->args[0].num;
+  return mol_num(axis == 0 ? rot[0] : axis == 1 ? rot[1] : 0.0f);
+}
 static mol_value q_empty_string(void *user, const mol_call *c) {
   anim_instance *I = inst_of(user);
   if (I->qstr[c->query_id]) {
@@ -312,6 +326,7 @@ static const struct {
     {"get_default_bone_pivot", q_default_pivot},
     {"bone_aabb", q_bone_aabb},
     {"get_root_locator_offset", q_root_locator},
+    {"camera_rotation", q_camera_rotation},
     {"get_equipped_item_name", q_empty_string},
     {"get_name", q_empty_string},
 };

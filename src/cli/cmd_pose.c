@@ -241,7 +241,7 @@ static int pose_bench(cli_ctx *ctx, scn_pack *pack, int frames, int crowd, const
     pl.identifier = pl.name = e->identifier;
     pl.queries = moving;
     pl.n_queries = 1;
-    anim_options o = {&pl, fps};
+    anim_options o = {.placement = &pl, .fps = fps};
     anim_instance *inst = anim_instance_create(pack, e, &o, &quiet);
     if (!inst) continue;
     anim_frame fr;
@@ -282,7 +282,7 @@ static int pose_bench(cli_ctx *ctx, scn_pack *pack, int frames, int crowd, const
       pls[i].time_offset = (float)(i % 17) * 0.1f;
       pls[i].queries = moving;
       pls[i].n_queries = 1;
-      anim_options o = {&pls[i], fps};
+      anim_options o = {.placement = &pls[i], .fps = fps};
       insts[i] = anim_instance_create(pack, ce, &o, &quiet);
       if (insts[i]) made++;
     }
@@ -516,7 +516,7 @@ static int pose_main(cli_ctx *ctx, int argc, char **argv, scn_override *sets, in
     rc = MR_EXIT_INPUT;
     goto done;
   }
-  anim_options ao = {&ent, fps};
+  anim_options ao = {.placement = &ent, .fps = fps};
   inst = anim_instance_create(pack, E, &ao, &ctx->diags);
   if (!inst) {
     rc = MR_EXIT_INPUT;

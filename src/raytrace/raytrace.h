@@ -85,6 +85,10 @@ typedef struct rt_camera {
  * with `margin` of the view to spare. Without auto_frame, position/target are used. */
 void rt_camera_setup(const scn_camera *desc, int frame, const float bounds_min[3], const float bounds_max[3],
                      float aspect, rt_camera *out);
+/* The camera's rotation at `frame` as the game's query.camera_rotation gives it: rot[0] pitch
+ * (degrees, > 0 looking down), rot[1] yaw (0 looking toward +Z, 90 toward −X). Its direction
+ * does not depend on the framed bounds, so this needs none (anim asks for it before posing). */
+void rt_camera_rotation(const scn_camera *desc, int frame, float rot[2]);
 
 /* The float film a frame renders into. RGBA is premultiplied linear (alpha = coverage). */
 typedef struct rt_film {

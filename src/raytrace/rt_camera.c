@@ -71,6 +71,15 @@ void rt_camera_setup(const scn_camera *desc, int frame, const float bmin[3], con
   out->eye[0] = eye.x, out->eye[1] = eye.y, out->eye[2] = eye.z;
 }
 
+void rt_camera_rotation(const scn_camera *desc, int frame, float rot[2]) {
+  const float lo[3] = {-0.5f, 0, -0.5f}, hi[3] = {0.5f, 1, 0.5f}; /* any bounds: only the direction is used */
+  rt_camera c;
+  rt_camera_setup(desc, frame, lo, hi, 1.0f, &c);
+  float fy = c.forward[1] < -1 ? -1 : c.forward[1] > 1 ? 1 : c.forward[1];
+  rot[0] = -asinf(fy) * (180.0f / RT_PI);
+  rot[1] = atan2f(-c.forward[0], c.forward[2]) * (180.0f / RT_PI);
+}
+
 void rt_camera_ray(const rt_camera *c, int w, int h, float sx, float sy, v3 *o, v3 *d) {
   float aspect = (float)w / (float)h;
   float x = 2.0f * sx / (float)w - 1.0f, y = 1.0f - 2.0f * sy / (float)h;

@@ -173,7 +173,7 @@ typedef struct fx_run {
 } fx_run;
 
 static inline bool fx_run_begin(fx *f, fx_run *r, const scn_entity *e, const scn_scene_entity *pl, float fps) {
-  anim_options o = {pl, fps};
+  anim_options o = {.placement = pl, .fps = fps};
   r->inst = anim_instance_create_syms(NULL, f->syms, e, &o, &f->diags);
   mr_arena_init(&r->frame_arena, 0);
   memset(&r->fr, 0, sizeof r->fr);

@@ -30,7 +30,7 @@ static bool run_begin(run *r, const char *id, scn_override *q, int nq) {
   const scn_entity *e = scn_pack_entity(P, id);
   CHECK_MSG(e != NULL, "entity %s loads", id);
   if (!e) return false;
-  anim_options o = {&pl, 20.0f};
+  anim_options o = {.placement = &pl, .fps = 20.0f};
   r->inst = anim_instance_create(P, e, &o, &D);
   mr_arena_init(&r->arena, 0);
   return r->inst != NULL;
@@ -190,7 +190,7 @@ int main(void) {
     memset(&pl, 0, sizeof pl);
     pl.identifier = "test:pig";
     pl.rest_pose = true;
-    anim_options o = {&pl, 20.0f};
+    anim_options o = {.placement = &pl, .fps = 20.0f};
     anim_instance *in = anim_instance_create(P, scn_pack_entity(P, "test:pig"), &o, &D);
     mr_arena a;
     mr_arena_init(&a, 0);
@@ -218,7 +218,7 @@ int main(void) {
     ov[0].start = 1.0f, ov[0].speed = 0.5f, ov[0].weight = 0.5f;
     pl.animations = ov;
     pl.n_animations = 1;
-    anim_options o = {&pl, 20.0f};
+    anim_options o = {.placement = &pl, .fps = 20.0f};
     anim_instance *in = anim_instance_create(P, scn_pack_entity(P, "test:sheep"), &o, &D);
     mr_arena a;
     mr_arena_init(&a, 0);

@@ -28,7 +28,7 @@ int main(void) {
   scn_scene_entity pl;
   memset(&pl, 0, sizeof pl);
   pl.identifier = pl.name = "test:rules";
-  anim_options o = {&pl, 20.0f};
+  anim_options o = {.placement = &pl, .fps = 20.0f};
   anim_instance *in = e ? anim_instance_create(P, e, &o, &D) : NULL;
   CHECK(in != NULL);
   mr_arena a;
@@ -78,7 +78,7 @@ int main(void) {
     pb.identifier = pb.name = "test:rules";
     pb.queries = bad;
     pb.n_queries = 1;
-    anim_options ob = {&pb, 20.0f};
+    anim_options ob = {.placement = &pb, .fps = 20.0f};
     int b0 = D.count;
     anim_instance *ib = e ? anim_instance_create(P, e, &ob, &D) : NULL;
     CHECK(ib != NULL);

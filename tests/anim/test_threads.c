@@ -50,7 +50,7 @@ static void create_all(mr_diags *d) {
     pl[i].queries = q;
     pl[i].n_queries = 2;
     pl[i].time_offset = 0.1f * (float)i;
-    anim_options o = {&pl[i], 20.0f};
+    anim_options o = {.placement = &pl[i], .fps = 20.0f};
     inst[i] = anim_instance_create(P, scn_pack_entity(P, ids[i % 4]), &o, d);
     CHECK(inst[i] != NULL);
   }

@@ -59,7 +59,7 @@ int main(void) {
       pl.identifier = e->identifier;
       pl.name = e->identifier;
       if (pass == 1) pl.queries = moving, pl.n_queries = 1;
-      anim_options o = {&pl, 20.0f};
+      anim_options o = {.placement = &pl, .fps = 20.0f};
       anim_instance *inst = anim_instance_create(P, e, &o, &d);
       if (inst) {
         for (int f = 0; f < 200; f++) {
@@ -126,7 +126,7 @@ int main(void) {
     pl.n_queries = pass;
     mr_diags d;
     mr_diags_init(&d);
-    anim_options o = {&pl, 20.0f};
+    anim_options o = {.placement = &pl, .fps = 20.0f};
     anim_instance *inst = anim_instance_create(P, pig, &o, &d);
     anim_frame fr;
     bool found = false;

@@ -33,7 +33,7 @@ static bool run_frame0v(run *r, const char *id, scn_override *q, int nq, scn_ove
   const scn_entity *e = scn_pack_entity(P, id);
   CHECK_MSG(e != NULL, "entity %s", id);
   if (!e) return false;
-  anim_options o = {&r->pl, 20.0f};
+  anim_options o = {.placement = &r->pl, .fps = 20.0f};
   r->inst = anim_instance_create(P, e, &o, &D);
   CHECK_MSG(r->inst != NULL, "instance of %s", id);
   if (!r->inst) return false;

@@ -47,7 +47,7 @@ int main(void) {
     mr_diags ad; /* anim/scene problems of one entity are theirs: counted, not failed here */
     mr_diags_init(&ad);
     scn_pack_load_textures(pack, e, &ad);
-    anim_options ao = {NULL, 20};
+    anim_options ao = {.placement = NULL, .fps = 20};
     anim_instance *inst = anim_instance_create(pack, e, &ao, &ad);
     if (!inst) {
       no_instance++;
