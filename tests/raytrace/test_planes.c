@@ -38,6 +38,7 @@ static void centre(float *alpha, int *tx) {
  * (0, 0) with d = 0 puts north on texels x 0..7 and south on x 8..15 (§3.7). North faces raw
  * −Z = world +Z (§3.5: world z = −raw z / 16). */
 static void plane(fx_mob *m, bool south, anim_material_kind kind, bool cull) {
+  fx_free(m); /* the previous case's texture (m starts zeroed) */
   fx_init(m, 64, 64);
   fx_coord_texture(&m->tex[0], 64, 64, 0.25f);
   fx_bone(m, "plane", 0, 0, 0);
