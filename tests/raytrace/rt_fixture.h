@@ -156,6 +156,19 @@ static inline void fx_bone_rot_x(fx_mob *m, int b, float deg) {
   w[14] = p[2] - (s * p[1] + c * p[2]);
 }
 
+/* Renders the mob's frame 0 with options `o` (size, look, aovs, threads) from `cam` into
+ * `film`, which is (re)made to fit; a fresh renderer each time. False on any failure. */
+static inline bool fx_render(fx_mob *m, const rt_options *o, const rt_camera *cam, rt_film *film, mr_diags *d) {
+  rt_renderer *r = rt_renderer_create(o, NULL, 0, d);
+  if (!r) return false;
+  const anim_frame *fr = &m->frame;
+  bool ok = rt_renderer_begin_frame(r, &fr, 1, 0, d);
+  rt_film_fini(film);
+  ok = ok && rt_film_init(film, o->width, o->height, o->aovs) && rt_renderer_render(r, cam, film, d);
+  rt_renderer_destroy(r);
+  return ok;
+}
+
 static inline void fx_free(fx_mob *m) {
   for (int i = 0; i < 4; i++) free(m->tex[i].image.rgba);
 }

@@ -19,14 +19,7 @@ static bool render(fx_mob *m, const rt_camera *cam, rt_look look, mr_diags *d) {
   o.look = look;
   o.threads = 2;
   o.aovs = RT_AOV_ALBEDO | RT_AOV_NORMAL | RT_AOV_DEPTH | RT_AOV_ID;
-  rt_renderer *r = rt_renderer_create(&o, NULL, 0, d);
-  if (!r) return false;
-  const anim_frame *fr = &m->frame;
-  bool ok = rt_renderer_begin_frame(r, &fr, 1, 0, d);
-  rt_film_fini(&film);
-  ok = ok && rt_film_init(&film, W, W, o.aovs) && rt_renderer_render(r, cam, &film, d);
-  rt_renderer_destroy(r);
-  return ok;
+  return fx_render(m, &o, cam, &film, d);
 }
 
 /* texel shown at pixel i according to the albedo AOV of a coordinate texture (64×64) */

@@ -17,14 +17,7 @@ static bool render(fx_mob *m, const rt_camera *cam, mr_diags *d) {
   o.look = RT_LOOK_GAME;
   o.threads = 2;
   o.aovs = RT_AOV_ALBEDO;
-  rt_renderer *r = rt_renderer_create(&o, NULL, 0, d);
-  if (!r) return false;
-  const anim_frame *fr = &m->frame;
-  bool ok = rt_renderer_begin_frame(r, &fr, 1, 0, d);
-  rt_film_fini(&film);
-  ok = ok && rt_film_init(&film, W, W, o.aovs) && rt_renderer_render(r, cam, &film, d);
-  rt_renderer_destroy(r);
-  return ok;
+  return fx_render(m, &o, cam, &film, d);
 }
 
 /* Alpha and texel column (of the 64-wide coordinate texture) at the image centre. */
