@@ -11,6 +11,7 @@
 
 #include "anim.h"
 #include "cli.h"
+#include "raytrace.h"
 
 #define POSE_E_INPUT 7201 /* pose: unknown entity, scene without entity, out of memory (docs/pose-format.md) */
 #define POSE_MAX_SETS 256
@@ -516,7 +517,12 @@ static int pose_main(cli_ctx *ctx, int argc, char **argv, scn_override *sets, in
     rc = MR_EXIT_INPUT;
     goto done;
   }
+  /* with a scene, query.camera_rotation is its camera's, as `render` poses the frame */
   anim_options ao = {.placement = &ent, .fps = fps};
+  if (scene_loaded) {
+    ao.camera_rotation = rt_camera_rotation_fn;
+    ao.camera_user = &scene.camera;
+  }
   inst = anim_instance_create(pack, E, &ao, &ctx->diags);
   if (!inst) {
     rc = MR_EXIT_INPUT;

@@ -273,11 +273,6 @@ static void progress_tiles(void *user, int done, int total) {
   fflush(stderr);
 }
 
-/* anim's query.camera_rotation: the rotation of the camera that renders the frame */
-static void camera_rotation_of(void *user, int frame, float rot[2]) {
-  rt_camera_rotation((const scn_camera *)user, frame, rot);
-}
-
 static const char *find_default_scene(char *buf, size_t n) {
   const char *env = getenv("MOBRENDER_DATA");
   if (env && *env) {
@@ -671,7 +666,8 @@ static int rjob_run(cli_ctx *ctx, rjob *j) {
   for (int i = 0; i < n_ents; i++) {
     const scn_entity *E = used[i];
     scn_pack_load_textures(pack, E, d);
-    anim_options ao = {&ents[i], fps, camera_rotation_of, &scene.camera};
+    /* query.camera_rotation: the rotation of the camera that renders each frame */
+    anim_options ao = {&ents[i], fps, rt_camera_rotation_fn, &scene.camera};
     inst[i] = anim_instance_create(pack, E, &ao, d);
     if (!inst[i]) {
       rc = MR_EXIT_INPUT;

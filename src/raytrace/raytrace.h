@@ -89,6 +89,8 @@ void rt_camera_setup(const scn_camera *desc, int frame, const float bounds_min[3
  * (degrees, > 0 looking down), rot[1] yaw (0 looking toward +Z, 90 toward −X). Its direction
  * does not depend on the framed bounds, so this needs none (anim asks for it before posing). */
 void rt_camera_rotation(const scn_camera *desc, int frame, float rot[2]);
+/* The same in the shape of anim_options.camera_rotation (user = the const scn_camera *). */
+void rt_camera_rotation_fn(void *desc, int frame, float rot[2]);
 
 /* The float film a frame renders into. RGBA is premultiplied linear (alpha = coverage). */
 typedef struct rt_film {

@@ -80,6 +80,10 @@ void rt_camera_rotation(const scn_camera *desc, int frame, float rot[2]) {
   rot[1] = atan2f(-c.forward[0], c.forward[2]) * (180.0f / RT_PI);
 }
 
+void rt_camera_rotation_fn(void *desc, int frame, float rot[2]) {
+  rt_camera_rotation((const scn_camera *)desc, frame, rot);
+}
+
 void rt_camera_ray(const rt_camera *c, int w, int h, float sx, float sy, v3 *o, v3 *d) {
   float aspect = (float)w / (float)h;
   float x = 2.0f * sx / (float)w - 1.0f, y = 1.0f - 2.0f * sy / (float)h;

@@ -59,6 +59,16 @@ if [ -n "$SHARED" ] && [ -d "$SHARED/vanilla/resource_pack" ]; then
   grep -q '"geometry":"geometry.pig' /tmp/pose.$$.out && ok || bad "vanilla pig geometry"
   expect_rc 0 "vanilla sheep grazing" "$MR" --quiet pose --pack "$VP" --entity minecraft:sheep --set query.is_grazing=1 --frame 5 --json
   grep -q '"state":"grazing"' /tmp/pose.$$.out && ok || bad "vanilla sheep grazing state"
+  # a camera-facing sprite posed from a scene gets that scene's camera rotation: the camera at
+  # (3, 2, 0) looking at the origin has pitch atan(2/3) = 33.690° and yaw 90° (looking toward −X)
+  sc=/tmp/pose.$$.scene.json
+  printf '{"packs": ["%s"], "entities": [{"entity": "minecraft:fireball"}], "camera": {"auto_frame": false, "position": [3, 2, 0], "target": [0, 0, 0]}}' "$VP" > "$sc"
+  out=$("$MR" --quiet pose "$sc" --json 2>/dev/null)
+  v=$(printf '%s' "$out" | tr -d '\n' | grep -o '"name":"body",[^}]*' | head -1 | grep -o '"rotation":\[[^]]*' | sed 's/.*\[//')
+  near "${v%%,*}" 33.690 0.001 && ok || bad "fireball billboard pitch from the scene camera: '$v'"
+  y=$(printf '%s' "$v" | cut -d, -f2)
+  near "$y" 90 0.001 && ok || bad "fireball billboard yaw from the scene camera: '$v'"
+  rm -f "$sc"
 else
   echo "(vanilla pack absent: vanilla checks skipped)"
 fi
