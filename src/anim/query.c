@@ -142,18 +142,22 @@ static mol_value q_value(void *user, const mol_call *c) {
 }
 /* An input query set per argument, e.g. query.property('minecraft:climate_variant') = 'warm' or
  * query.has_armor_slot(1) = 1: the first argument selects; other calls read the plain value. */
+/* The per-argument input this call selects by its first argument, or NULL. */
+static const mol_value *call_override(const anim_instance *I, const mol_call *c) {
+  if (c->nargs < 1) return NULL;
+  const mol_value *a = &c->args[0];
+  for (int i = 0; i < I->n_call_ov; i++) {
+    const anim_call_override *o = &I->call_ov[i];
+    if (o->qid != c->query_id) continue;
+    bool hit = o->arg_str ? (a->kind == MOL_STR && a->str && strcasecmp(a->str, o->arg_str) == 0)
+                          : (a->kind == MOL_NUM && a->num == o->arg_num);
+    if (hit) return &o->value;
+  }
+  return NULL;
+}
 static mol_value q_call_value(void *user, const mol_call *c) {
-  anim_instance *I = inst_of(user);
-  if (c->nargs >= 1)
-    for (int i = 0; i < I->n_call_ov; i++) {
-      const anim_call_override *o = &I->call_ov[i];
-      if (o->qid != c->query_id) continue;
-      const mol_value *a = &c->args[0];
-      bool hit = o->arg_str ? (a->kind == MOL_STR && a->str && strcasecmp(a->str, o->arg_str) == 0)
-                            : (a->kind == MOL_NUM && a->num == o->arg_num);
-      if (hit) return o->value;
-    }
-  return q_value(user, c);
+  const mol_value *v = call_override(inst_of(user), c);
+  return v ? *v : q_value(user, c);
 }
 
 static mol_value q_unknown(void *user, const mol_call *c) {
@@ -290,9 +294,8 @@ static mol_value q_root_locator(void *user, const mol_call *c) {
 static mol_value q_camera_rotation(void *user, const mol_call *c) {
   anim_instance *I = inst_of(user);
   if (c->nargs < 1 || c->args[0].kind != MOL_NUM) return mol_num(0.0f);
-  for (int i = 0; i < I->n_call_ov; i++)
-    if (I->call_ov[i].qid == c->query_id && !I->call_ov[i].arg_str && I->call_ov[i].arg_num == c->args[0].num)
-      return I->call_ov[i].value;
+  const mol_value *v = call_override(I, c);
+  if (v) return *v;
   float rot[2] = {0, 0};
   if (I->camera_fn) I->camera_fn(I->camera_user, I->ev.frame, rot);
   int axis = (int)c->args[0].num;
