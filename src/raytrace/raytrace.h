@@ -52,7 +52,7 @@ typedef struct rt_options {
   int width, height;         /* pixels, 1..16384 each; default 512×512 */
   int spp;                   /* samples per pixel, ≥ 1 (path look); default 64 */
   int max_depth;             /* path vertices after the camera, ≥ 1; default 6 */
-  int rr_depth;              /* Russian roulette from this bounce on; default 2 (as pbrt-v4: before the second bounce ray) */
+  int rr_depth;              /* Russian roulette from this bounce on; default 3 (before the third bounce ray) */
   float clamp;               /* firefly clamp on a sample's indirect radiance (0 = off) */
   rt_look look;
   unsigned seed;             /* sampling seed; default 0 */

@@ -34,12 +34,15 @@ static inline void v3_basis(v3 n, v3 *t, v3 *b) {
 
 /* Directions from a 2D sample u around a unit axis n: (sinθ, cosθ) given, φ = 2π·u1; uniform
  * in the cone cosθ ≥ cos_max (pdf 1 / 2π(1 − cos_max)); cosine-weighted (pdf cosθ/π). */
-static inline v3 rt_dir_frame(v3 n, float st, float ct, float u1) {
+static inline v3 rt_dir_basis(v3 n, v3 t, v3 b, float st, float ct, float u1) { /* (t, b, n) given */
   float sp, cp;
   rt_sincos_turn(u1, &sp, &cp);
+  return v3_add(v3_add(v3_scale(t, st * cp), v3_scale(b, st * sp)), v3_scale(n, ct));
+}
+static inline v3 rt_dir_frame(v3 n, float st, float ct, float u1) {
   v3 t, b;
   v3_basis(n, &t, &b);
-  return v3_add(v3_add(v3_scale(t, st * cp), v3_scale(b, st * sp)), v3_scale(n, ct));
+  return rt_dir_basis(n, t, b, st, ct, u1);
 }
 static inline v3 rt_dir_cone(v3 axis, float cos_max, const float u[2]) {
   float ct = 1.0f - u[0] * (1.0f - cos_max);
@@ -178,6 +181,7 @@ typedef struct rt_slot {
 } rt_slot;
 
 /* ---- lights ---- */
+#define RT_ROW_GUIDE 256
 typedef struct rt_env {
   int w, h;
   float *rgb;                /* w·h·3, lat-long: u = φ/2π, v = θ/π from +Y */
@@ -192,6 +196,8 @@ typedef struct rt_env {
   float rot_c, rot_s;        /* cos, sin of this frame's rotation (rot_deg + the camera's light rotation) */
   double upper_irradiance;   /* ∫ lum(L)·cosθ dω over the upper hemisphere (a ground point's, unoccluded) */
   bool uniform;              /* one radiance everywhere (env_map ""): value, no table lookups */
+  bool rows_only;            /* every row one value (studio sky, uniform): a lookup reads the row alone */
+  int row_guide[RT_ROW_GUIDE]; /* the row at the top of each of RT_ROW_GUIDE equal cosθ bins (env_row) */
   v3 value;                  /* uniform: that radiance */
   bool cosine;               /* sampled cosine-weighted about the shading normal (pdf cos/π), not by the
                               * table: chosen in env_build_cdf when that gives a diffuse surface less
@@ -213,6 +219,7 @@ typedef struct rt_light {
   v3 radiance;               /* colour · intensity (sun: radiance in the cone) */
   v3 dir;                    /* sun: towards the light */
   v3 dir_frame;              /* sun: dir turned by the camera's light rotation (set per render) */
+  v3 frame_t, frame_b;       /* sun: v3_basis(dir_frame), for sampling its cone */
   float cos_max;             /* sun cone */
   v3 p, u, v, n;             /* rect: corner, edges, normal */
   float area;

@@ -123,6 +123,18 @@ static bool env_build_cdf(rt_env *e) {
       e->pdf_cells[(size_t)y * w + x] = omega > 0 ? (float)((double)py * (c[x + 1] - c[x]) / omega) : 0.0f;
   }
   e->total = (float)total;
+  /* a map constant along each row (the studio sky, uniform skies): a lookup needs only the row */
+  e->rows_only = true;
+  for (int y = 0; y < h && e->rows_only; y++)
+    for (int x = 1; x < w && e->rows_only; x++)
+      e->rows_only = memcmp(&e->rgb[((size_t)y * w + x) * 3], &e->rgb[(size_t)y * w * 3], sizeof(float) * 3) == 0;
+  /* row_guide[b]: the row of cosθ = the top of bin b (−1 + 2(b + 1)/G), the fewest boundaries in it */
+  for (int b = 0; b < RT_ROW_GUIDE; b++) {
+    float top = -1.0f + 2.0f * (float)(b + 1) / (float)RT_ROW_GUIDE;
+    int r = 0;
+    while (r + 1 < h && top < e->row_cos[r + 1]) r++;
+    e->row_guide[b] = r;
+  }
   env_choose_sampling(e);
   e->guide_rows = malloc(sizeof(int) * (size_t)h);
   e->guide_cols = malloc(sizeof(int) * (size_t)h * w);
@@ -153,6 +165,16 @@ void rt_env_set_rotation(rt_env *e, float rot_deg) {
   e->rot_c = cosf(a), e->rot_s = sinf(a);
 }
 
+/* The row of a direction with cosθ = cy: the number of inner row boundaries k (1 … h − 1) with
+ * cy ≤ row_cos[k] (θ ≥ πk/h), found from the guide's count at the top of cy's bin. NaN: row 0. */
+static int env_row(const rt_env *e, float cy) {
+  float f = (cy + 1.0f) * (0.5f * RT_ROW_GUIDE);
+  int b = f >= 0 ? (f < (float)RT_ROW_GUIDE ? (int)f : RT_ROW_GUIDE - 1) : 0;
+  int r = e->row_guide[b];
+  while (r + 1 < e->h && cy <= e->row_cos[r + 1]) r++;
+  return r;
+}
+
 static void env_cell(const rt_env *e, v3 dir, int *x, int *y) {
   float u, v;
   env_dir_uv(e, dir, &u, &v);
@@ -162,8 +184,12 @@ static void env_cell(const rt_env *e, v3 dir, int *x, int *y) {
 }
 
 v3 rt_env_eval(const rt_env *e, v3 dir) {
+  if (e->uniform) return e->value;
   int x, y;
-  env_cell(e, dir, &x, &y);
+  if (e->rows_only) /* the row alone, from d.y (the rotation keeps it): no trigonometry. The pdf
+                     * lookups below still find the cell: the table's pdf differs along a row by rounding */
+    x = 0, y = env_row(e, dir.y);
+  else env_cell(e, dir, &x, &y);
   const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
   return v3_make(c[0], c[1], c[2]);
 }
@@ -175,6 +201,7 @@ float rt_env_pdf(const rt_env *e, v3 dir) {
 }
 
 v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float *pdf) {
+  if (!pdf) return rt_env_eval(e, dir);
   int x, y;
   env_cell(e, dir, &x, &y);
   if (pdf) *pdf = e->pdf_cells[(size_t)y * e->w + x];

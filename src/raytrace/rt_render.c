@@ -192,7 +192,8 @@ static bool light_sample(const rt_renderer *r, int li, v3 p, v3 n, const float u
     return *pdf > 0;
   }
   if (L->kind == SCN_LIGHT_SUN) {
-    *wi = rt_dir_cone(L->dir_frame, L->cos_max, u);
+    float ct = 1.0f - u[0] * (1.0f - L->cos_max); /* rt_dir_cone, the basis made once per frame */
+    *wi = rt_dir_basis(L->dir_frame, L->frame_t, L->frame_b, sqrtf(rt_maxf(0.0f, 1.0f - ct * ct)), ct, u[1]);
     *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
     *Le = L->radiance;
     *dist = INFINITY;
@@ -650,8 +651,10 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
     prev_n = n, prev_p = p;
     org = offset_origin(p, n, wi);
     dir = wi;
-    if (depth + 1 >= o->rr_depth) {
-      float q = rt_maxf(0.05f, 1.0f - v3_maxc(beta));
+    if (depth + 1 >= o->rr_depth) { /* survival √(throughput), as Cycles: the throughput itself (pbrt)
+                                       * ended paths off a 0.5-albedo mob half the time, and their
+                                       * sky light was a large share of the noise */
+      float q = rt_maxf(0.05f, 1.0f - sqrtf(v3_maxc(beta)));
       uint32_t hr = rt_hash(rt_hash_combine(s.pixel_seed ^ si, 0x7a3d0000u + (uint32_t)depth));
       if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) break;
       beta = v3_scale(beta, 1.0f / (1.0f - q));
@@ -928,6 +931,7 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
   /* the lights of this frame, turned with a turntable camera (once, not per ray) */
   for (int i = 0; i < r->n_lights; i++) {
     r->lights[i].dir_frame = rt_rot_y(r->lights[i].dir, cam->light_rot_deg);
+    v3_basis(r->lights[i].dir_frame, &r->lights[i].frame_t, &r->lights[i].frame_b);
     if (r->lights[i].kind == SCN_LIGHT_ENV) rt_env_set_rotation(&r->lights[i].env, cam->light_rot_deg);
   }
   J.r = r, J.cam = cam, J.film = film, J.bare = bare;

@@ -18,7 +18,7 @@ void rt_options_defaults(rt_options *o) {
   o->width = o->height = 512;
   o->spp = 64;
   o->max_depth = 6;
-  o->rr_depth = 2;
+  o->rr_depth = 3;
   o->look = RT_LOOK_PATH;
   o->filter_radius = 1.0f;
   o->ground = true;

@@ -194,6 +194,7 @@ static float srgb_decode(float x) {
 v3 rt_glint_light(v3 base, v3 add) {
   /* the game adds in display (sRGB) values: the light added here is what that sum decodes to
    * beyond the base itself */
+  if (!(add.x > 0) && !(add.y > 0) && !(add.z > 0)) return v3_make(0, 0, 0); /* no glint: most surfaces */
   float b[3] = {base.x, base.y, base.z}, a[3] = {add.x, add.y, add.z}, o[3];
   for (int k = 0; k < 3; k++) {
     float bd = srgb_encode(b[k] < 0 ? 0 : b[k] > 1 ? 1 : b[k]);

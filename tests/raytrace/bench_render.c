@@ -99,6 +99,7 @@ int main(int argc, char **argv) {
   if (single && argc > 5) o.spp = atoi(argv[5]);
   if (single && getenv("BENCH_NOISE")) o.noise = (float)atof(getenv("BENCH_NOISE"));
   if (single && getenv("BENCH_SEED")) o.seed = (unsigned)atoi(getenv("BENCH_SEED"));
+  if (single && getenv("BENCH_DEPTH")) o.max_depth = atoi(getenv("BENCH_DEPTH")); /* A/B: direct light alone (1) */
   /* (e): a uniform sky of 0.9 and the default key sun (rt_light.c's defaults[1]) */
   scn_light uni[2];
   memset(uni, 0, sizeof uni);

@@ -38,6 +38,8 @@ static double expected_irradiance(void) {
 static const float sun_el[N_SUNS] = {80, 50, 25, 8, -30}; /* degrees above the horizon */
 static const float sun_e[N_SUNS] = {1.5f, 0.8f, 2.0f, 0.6f, 3.0f};
 
+static bool last_rows_only; /* env.rows_only of the last render_floor_lights map */
+static void check_row_lookup(const rt_env *e, const char *what);
 static double render_floor_lights(const char *path, float rot, int n_suns, bool *cosine, mr_diags *d) {
   scn_light lights[1 + N_SUNS];
   memset(lights, 0, sizeof lights);
@@ -65,6 +67,8 @@ static double render_floor_lights(const char *path, float rot, int n_suns, bool 
   rt_renderer *r = rt_renderer_create(&o, lights, 1 + n_suns, d);
   if (!r) return -1;
   if (cosine) *cosine = r->lights[0].env.cosine;
+  last_rows_only = r->lights[0].env.rows_only;
+  if (last_rows_only) check_row_lookup(&r->lights[0].env, path);
   CHECK(rt_renderer_begin_frame(r, NULL, 0, 0, d));
   rt_camera cam;
   fx_camera(&cam, 0, 0, 0, 0, -1, 0, 5, 1.0f);
@@ -82,9 +86,47 @@ static double render_floor(const char *path, float rot, mr_diags *d) {
   return render_floor_lights(path, rot, 0, NULL, d);
 }
 
+/* The row lookup of maps constant along rows (env.rows_only: the studio sky, uniform skies) finds
+ * the row floor(acos(cosθ)·h/π) of the full lookup — checked in double precision for 200 000
+ * directions, a mismatch allowed only within 1e-6 of a row boundary — and gives that row's value. */
+static void check_row_lookup(const rt_env *e, const char *what) {
+  int bad = 0, near = 0;
+  uint32_t h = 12345u;
+  for (int i = 0; i < 200000; i++) {
+    h = rt_hash(h + (uint32_t)i);
+    float cy = i < 1000 ? -1.0f + 2.0f * (float)i / 999.0f : (float)(h >> 8) * (2.0f / 16777216.0f) - 1.0f;
+    float st = sqrtf(fmaxf(0.0f, 1.0f - cy * cy)), phi = (float)(h & 0xffff) * (6.2831853f / 65536.0f);
+    v3 dir = v3_make(st * sinf(phi), cy, -st * cosf(phi));
+    double fy = acos((double)cy) / M_PI * e->h;
+    int want = fy < e->h ? (int)fy : e->h - 1;
+    v3 got = rt_env_eval(e, dir);
+    const float *c = &e->rgb[(size_t)want * e->w * 3];
+    if (got.x != c[0] || got.y != c[1] || got.z != c[2]) {
+      double frac = fy - floor(fy);
+      if (frac < 1e-5 || frac > 1 - 1e-5) near++;
+      else bad++;
+    }
+  }
+  printf("%s: row lookup: %d of 200000 directions in another row (%d at a boundary)\n", what, bad, near);
+  CHECK_INT(bad, 0);
+}
+
 int main(void) {
   mr_diags d;
   mr_diags_init(&d);
+  { /* the default studio sky is constant along rows: its lookups read the row alone */
+    rt_options o;
+    rt_options_defaults(&o);
+    o.width = o.height = 8;
+    rt_renderer *r = rt_renderer_create(&o, NULL, 0, &d);
+    CHECK(r != NULL);
+    if (r) {
+      rt_env_set_rotation(&r->lights[0].env, 37.0f);
+      CHECK(r->lights[0].env.rows_only);
+      check_row_lookup(&r->lights[0].env, "studio sky");
+      rt_renderer_destroy(r);
+    }
+  }
   for (int y = 0; y < EH; y++)
     for (int x = 0; x < EW; x++) {
       float *p = &map[(y * EW + x) * 3];
@@ -104,6 +146,7 @@ int main(void) {
   printf("floor radiance %.5f, expected %.5f (E = %.4f)\n", got, want, E);
   CHECK_NEAR(got, want, 0.01 * want);
   CHECK(!cosine); /* the hot patch holds most of the light: the table samples it */
+  CHECK(!last_rows_only); /* and it is not constant along its rows */
   /* turning the map about the vertical axis leaves the floor's irradiance unchanged */
   double got_rot = render_floor("env_test.exr", 90, &d);
   CHECK_NEAR(got_rot, want, 0.01 * want);
@@ -129,6 +172,7 @@ int main(void) {
   double got_s = render_floor_lights("env_smooth.exr", 30, 0, &cosine, &d);
   printf("smooth map: floor radiance %.5f, expected %.5f\n", got_s, want_s);
   CHECK(cosine);
+  CHECK(last_rows_only); /* the gradient without the patch: read by row (check_row_lookup ran) */
   CHECK_NEAR(got_s, want_s, 0.01 * want_s);
   /* the same map and five suns (one below the horizon): six lights, more than RT_NEE_ALL, so one
    * light per vertex, chosen by estimated contribution; the floor gets E_map + Σ E_sun·sin(el) */
