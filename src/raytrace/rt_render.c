@@ -386,6 +386,21 @@ static void catcher_setup(rt_job *J) {
   J->catch_fast = true;
 }
 
+/* True when no direction of sun l's cone from ground point p comes near the casters' bounding
+ * sphere: the angle between the sun and the sphere's centre exceeds the cone's half-angle plus
+ * the sphere's angular radius (with a margin for rounding and the ray's origin offset). Most ground
+ * pixels of a frame are such points: their sun shadow ray is skipped, with the same result. */
+static bool sun_misses_casters(const rt_job *J, const rt_light *l, v3 p) {
+  v3 dc = v3_sub(J->catch_c, p);
+  float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r;
+  if (!(d2 > 1.0001f * rr)) return false; /* inside the sphere (or NaN): every direction may be blocked */
+  float d = sqrtf(d2), sin_s = J->catch_r / d, cos_s = sqrtf(rt_maxf(0.0f, 1.0f - sin_s * sin_s));
+  float sin_m = sqrtf(rt_maxf(0.0f, 1.0f - l->cos_max * l->cos_max));
+  float ca = v3_dot(l->dir_frame, dc) / d;            /* cos of the angle between the sun and the centre */
+  float thr = l->cos_max * cos_s - sin_m * sin_s;     /* cos(cone half-angle + sphere's angular radius) */
+  return ca < thr - 1e-4f;
+}
+
 static void catcher_blocked(const rt_job *J, rt_thread_stats *st, rt_sampler *s, uint32_t si, v3 p, px_acc *acc) {
   const rt_renderer *r = J->r;
   const v3 up = v3_make(0, 1, 0);
@@ -400,6 +415,7 @@ static void catcher_blocked(const rt_job *J, rt_thread_stats *st, rt_sampler *s,
       v3 wi;
       float w; /* contribution if blocked, before the light's radiance (env) */
       if (l->kind == SCN_LIGHT_SUN) {
+        if (sun_misses_casters(J, l, p)) continue; /* no ray of its cone can be blocked: exactly 0 */
         v3 Le;
         float pl, dist;
         light_sample(r, li, p, up, u, &wi, &Le, &pl, &dist);

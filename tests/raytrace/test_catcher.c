@@ -17,6 +17,8 @@ static double vf_corner(double a, double b, double c) {
          (2 * M_PI);
 }
 
+static uint64_t last_shadow_rays, last_samples; /* of the last catcher_alpha render */
+
 /* Mean alpha of a 4×4 film looking at ground point (gx, 0, 0) from under the plate. */
 static double catcher_alpha(const scn_light *lights, int n, float gx, mr_diags *d) {
   fx_mob *m = calloc(1, sizeof *m);
@@ -43,6 +45,7 @@ static double catcher_alpha(const scn_light *lights, int n, float gx, mr_diags *
     rt_film f;
     rt_film_init(&f, 4, 4, 0);
     CHECK(rt_renderer_render(r, &cam, &f, d));
+    last_shadow_rays = rt_renderer_stats(r)->shadow_rays, last_samples = rt_renderer_stats(r)->samples;
     a = 0;
     for (int i = 0; i < 16; i++) a += f.rgba[i * 4 + 3];
     a /= 16;
@@ -92,6 +95,25 @@ int main(void) {
   double mix = (M_PI * centre + 3.0) / (M_PI + 3.0);
   printf("sky + sun, below the centre: alpha %.4f, expected %.4f\n", a, mix);
   CHECK_NEAR(a, mix, 0.02);
+  /* a low sun from +x: the plate (1 block up, 1/32 thick) casts its shadow on x ∈ [−2.43, −0.43]
+   * (−1 − 1/tan 35° … 1 − 1/tan 35°). Ground point x = −2.2 lies outside the casters' bounding
+   * sphere (centre (0, 1.02, 0), radius 1.41, distance 2.42), so the test that skips sun shadow
+   * rays which cannot come near the casters must keep these: alpha 1 */
+  scn_light low = sun;
+  low.direction[0] = cosf(35.0f * (float)(M_PI / 180)), low.direction[1] = sinf(35.0f * (float)(M_PI / 180));
+  a = catcher_alpha(&low, 1, -2.2f, &d);
+  printf("sun 35 degrees up from +x, on the shadow outside the bounding sphere: alpha %.4f (expected 1), %llu shadow rays for %llu samples\n",
+         a, (unsigned long long)last_shadow_rays, (unsigned long long)last_samples);
+  CHECK_NEAR(a, 1.0, 1e-3);
+  CHECK(last_shadow_rays == last_samples); /* one sun ray per ground sample */
+  /* ... and on the lit side, 3 blocks out along +x: nothing in the sun's direction can block, alpha
+   * exactly 0 without a single shadow ray */
+  a = catcher_alpha(&low, 1, 3.0f, &d);
+  printf("the same sun, 3 blocks out on the lit side: alpha %.4f (expected 0), %llu shadow rays\n", a,
+         (unsigned long long)last_shadow_rays);
+  CHECK_NEAR(a, 0.0, 1e-9);
+  CHECK(last_samples > 0);
+  CHECK(last_shadow_rays == 0);
   CHECK(d.n_errors == 0);
   mr_diags_fini(&d);
   return check_summary("raytrace.catcher");
