@@ -181,6 +181,7 @@ typedef struct rt_slot {
 } rt_slot;
 
 /* ---- lights ---- */
+#define RT_GROUND_HALF 1000.0f
 #define RT_ROW_GUIDE 256
 typedef struct rt_env {
   int w, h;
@@ -242,6 +243,7 @@ struct rt_renderer {
   int embree_errors;
   unsigned ground_id;
   bool has_ground;
+  float ground_y;            /* the ground's height (rt_renderer_set_ground; the quad spans ±RT_GROUND_HALF in x, z) */
   rt_light *lights;
   int n_lights;
   rt_slot *slots;

@@ -278,18 +278,23 @@ typedef struct rt_job {
   float catch_r;
   bool cull;                 /* pixels outside [cx0,cx1]×[cy0,cy1] cannot see anything: skip them */
   float cx0, cx1, cy0, cy1;
-  uint8_t *mask;             /* with cull: 1 = the pixel's filter footprint may meet a quad (NULL: bounds only) */
+  uint8_t *mask;             /* with cull or ground_px: 1 = the pixel's filter footprint may meet a quad (NULL: bounds only) */
+  bool ground_px;            /* with a ground: a pixel outside the bounds and mask sees only the ground or
+                              * the background, its camera rays are intersected with the ground plane
+                              * here instead of by Embree */
 } rt_job;
 
-/* Empty-space skipping for camera rays: with no ground, no rect lights and an invisible
- * background, a camera ray that misses the projected bounds of the posed geometry misses
- * everything, so such pixels are exactly 0 without tracing. Conservative: off when a corner
- * lies behind the camera. */
+/* Empty-space skipping for camera rays: with no rect lights, a camera ray that misses the
+ * projected bounds of the posed geometry (and, finer, every quad's projected rectangle) can only
+ * meet the ground or escape. With no ground and an invisible background such pixels are exactly
+ * 0 without tracing (cull); with a ground, their camera rays meet the ground plane, intersected
+ * here (ground_px: most pixels of a turntable frame). Conservative: off when a corner lies behind
+ * the camera. */
 static void screen_bounds(rt_job *J) {
   const rt_renderer *r = J->r;
   const rt_camera *c = J->cam;
-  J->cull = false;
-  if (!r->has_bounds || r->has_ground || r->o.background_visible) return;
+  J->cull = false, J->ground_px = false;
+  if (!r->has_bounds || (!r->has_ground && r->o.background_visible)) return;
   for (int i = 0; i < r->n_lights; i++)
     if (r->lights[i].kind == SCN_LIGHT_RECT) return;
   float W = (float)r->o.width, H = (float)r->o.height, aspect = W / H;
@@ -312,7 +317,8 @@ static void screen_bounds(rt_job *J) {
   }
   float m = r->o.filter_radius + 2.0f; /* filter footprint + rounding slack, in pixels */
   J->cx0 = x0 - m, J->cx1 = x1 + m, J->cy0 = y0 - m, J->cy1 = y1 + m;
-  J->cull = true;
+  if (r->has_ground) J->ground_px = true;
+  else J->cull = true;
   /* finer: the union of each quad's projected rectangle (a quad is convex and, with every
    * corner in front of the camera, projects inside the rectangle of its projected corners).
    * A camera ray through an unmarked pixel's footprint meets no quad, so the pixel is 0 */
@@ -463,9 +469,30 @@ static void camera_sample(const rt_job *J, rt_pixel_dims *pd, int px, int py, ui
  * start at one eye and pass through one pixel's filter footprint, so the packet traverses
  * the BVH almost as cheaply as one ray. */
 #define RT_PACKET 16
+/* The camera rays of a pixel that sees only the ground or the background (rt_job.ground_px): the
+ * ground quad (y = ground_y, |x|, |z| ≤ RT_GROUND_HALF, two-sided) intersected directly. */
+static void camera_ground(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t s0, int n, cam_sample *cs,
+                          rt_hit *hits) {
+  const rt_renderer *r = J->r;
+  for (int j = 0; j < n; j++) {
+    camera_sample(J, pd, px, py, s0 + (uint32_t)j, &cs[j]);
+    memset(&hits[j], 0, sizeof hits[j]);
+    float t = (r->ground_y - cs[j].org.y) / cs[j].dir.y;
+    if (!(t > 0) || !(t < INFINITY)) continue; /* parallel, behind, NaN: a miss */
+    float hx = cs[j].org.x + t * cs[j].dir.x, hz = cs[j].org.z + t * cs[j].dir.z;
+    if (!(fabsf(hx) <= RT_GROUND_HALF && fabsf(hz) <= RT_GROUND_HALF)) continue;
+    hits[j].what = 2, hits[j].t = t;
+  }
+}
+
 static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int px, int py, uint32_t s0,
                           int n, cam_sample *cs, rt_hit *hits) {
   const rt_renderer *r = J->r;
+  if (J->ground_px && (px + 1 < J->cx0 || px > J->cx1 || py + 1 < J->cy0 || py > J->cy1 ||
+                       (J->mask && !J->mask[(size_t)py * r->o.width + px]))) {
+    camera_ground(J, pd, px, py, s0, n, cs, hits);
+    return;
+  }
   _Alignas(64) int valid[RT_PACKET];
   struct RTCRayHit16 rh;
   for (int j = 0; j < RT_PACKET; j++) {

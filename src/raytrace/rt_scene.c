@@ -277,7 +277,7 @@ rt_renderer *rt_renderer_create(const rt_options *opts, const scn_light *lights,
     float *vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, sizeof(float) * 3, 4);
     unsigned *ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, sizeof(unsigned) * 4, 1);
     if (vb && ib) {
-      const float e = 1000.0f, q[12] = {-e, 0, -e, -e, 0, e, e, 0, e, e, 0, -e};
+      const float e = RT_GROUND_HALF, q[12] = {-e, 0, -e, -e, 0, e, e, 0, e, e, 0, -e};
       memcpy(vb, q, sizeof q);
       for (int k = 0; k < 4; k++) ib[k] = (unsigned)k;
       rtcCommitGeometry(g);
@@ -421,6 +421,7 @@ void rt_renderer_set_ground(rt_renderer *r, float y) {
   float *vb = g ? rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0) : NULL;
   if (!vb) return;
   for (int k = 0; k < 4; k++) vb[k * 3 + 1] = y;
+  r->ground_y = y;
   rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
   rtcCommitGeometry(g);
 }

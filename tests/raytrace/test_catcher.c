@@ -19,6 +19,9 @@ static double vf_corner(double a, double b, double c) {
 
 static uint64_t last_shadow_rays, last_samples; /* of the last catcher_alpha render */
 
+static uint64_t last_camera_rays; /* of the last catcher_alpha render: rays Embree traced */
+static float cam_dir[3] = {-0.6f, -0.3f, -0.2f}, cam_dist = 0.7f, cam_h = 0.004f; /* catcher_alpha's view */
+
 /* Mean alpha of a 4×4 film looking at ground point (gx, 0, 0) from under the plate. */
 static double catcher_alpha(const scn_light *lights, int n, float gx, mr_diags *d) {
   fx_mob *m = calloc(1, sizeof *m);
@@ -41,11 +44,12 @@ static double catcher_alpha(const scn_light *lights, int n, float gx, mr_diags *
     CHECK(rt_renderer_begin_frame(r, &fr, 1, 0, d));
     rt_camera cam;
     /* from (gx + 0.6, 0.3, 0.2) down to the point: the view ray stays under the plate */
-    fx_camera(&cam, gx, 0, 0, -0.6f, -0.3f, -0.2f, 0.7f, 0.004f);
+    fx_camera(&cam, gx, 0, 0, cam_dir[0], cam_dir[1], cam_dir[2], cam_dist, cam_h);
     rt_film f;
     rt_film_init(&f, 4, 4, 0);
     CHECK(rt_renderer_render(r, &cam, &f, d));
     last_shadow_rays = rt_renderer_stats(r)->shadow_rays, last_samples = rt_renderer_stats(r)->samples;
+    last_camera_rays = rt_renderer_stats(r)->camera_rays;
     a = 0;
     for (int i = 0; i < 16; i++) a += f.rgba[i * 4 + 3];
     a /= 16;
@@ -114,6 +118,24 @@ int main(void) {
   CHECK_NEAR(a, 0.0, 1e-9);
   CHECK(last_samples > 0);
   CHECK(last_shadow_rays == 0);
+  /* seen from straight above, 2 blocks up, 0.5 blocks across: ground x ∈ [−1.95, −1.45] is outside
+   * the plate's projection, so every camera ray of the frame meets the ground plane without Embree
+   * (none traced); the shadow there is whole (alpha 1), as the traced rays gave it */
+  cam_dir[0] = 0, cam_dir[1] = -1, cam_dir[2] = 0, cam_dist = 2, cam_h = 0.5f;
+  a = catcher_alpha(&low, 1, -1.7f, &d);
+  printf("the same sun, the shadow seen from above beside the plate: alpha %.4f (expected 1), %llu camera rays traced\n", a,
+         (unsigned long long)last_camera_rays);
+  CHECK_NEAR(a, 1.0, 1e-3);
+  CHECK(last_camera_rays == 0);
+  /* ... and a wider view, ground x ∈ [−3.2, −1.2] in four columns: the three that may see the plate
+   * (its projection plus the filter's margin) trace their rays, the first meets the ground directly;
+   * the shadow edge at x = −2.43 crosses the second, so about (0 + 0.46 + 1 + 1) / 4 of it is dark */
+  cam_h = 2;
+  a = catcher_alpha(&low, 1, -2.2f, &d);
+  printf("a wider view: alpha %.4f (expected about 0.6), %llu of %llu camera rays traced\n", a,
+         (unsigned long long)last_camera_rays, (unsigned long long)last_samples);
+  CHECK_NEAR(a, 0.6, 0.1);
+  CHECK(last_camera_rays > 0 && last_camera_rays < last_samples);
   CHECK(d.n_errors == 0);
   mr_diags_fini(&d);
   return check_summary("raytrace.catcher");
