@@ -913,12 +913,21 @@ static void bare_tile(rt_job *J, rt_thread_stats *st, int tile) {
         v3 org, dir;
         rt_camera_ray(J->cam, r->o.width, r->o.height, x + u2[0], y + u2[1], &org, &dir);
         rt_ctx c;
+        bool ground_px = J->ground_px && (x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1 ||
+                                          (J->mask && !J->mask[(size_t)y * r->o.width + x]));
         for (int depth = 0; depth < r->o.max_depth; depth++) {
           ctx_init(&c, r, depth ? RT_RAY_BOUNCE : RT_RAY_CAMERA, (uint32_t)depth);
           rt_hit h;
-          trace(r, &c, org, dir, 0, &h);
-          if (depth == 0) st->camera_rays++;
-          else st->bounce_rays++;
+          if (depth == 0 && ground_px) { /* as camera_packet: the ground plane met directly, not traced */
+            memset(&h, 0, sizeof h);
+            float t = (r->ground_y - org.y) / dir.y;
+            if (t > 0 && t < INFINITY && fabsf(org.x + t * dir.x) <= RT_GROUND_HALF && fabsf(org.z + t * dir.z) <= RT_GROUND_HALF)
+              h.what = 2, h.t = t;
+          } else {
+            trace(r, &c, org, dir, 0, &h);
+            if (depth == 0) st->camera_rays++;
+            else st->bounce_rays++;
+          }
           if (h.what == 0 || h.what == 3) break;
           v3 p = v3_add(org, v3_scale(dir, h.t));
           v3 n = h.what == 1 ? v3_from(h.quad->n) : v3_make(0, 1, 0);
@@ -978,7 +987,8 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
     if (r->lights[i].kind == SCN_LIGHT_ENV) rt_env_set_rotation(&r->lights[i].env, cam->light_rot_deg);
   }
   J.r = r, J.cam = cam, J.film = film, J.bare = bare;
-  if (!bare) screen_bounds(&J);
+  screen_bounds(&J); /* the benchmark twin (bare) uses its ground pixels, as camera_packet does */
+  if (bare) J.cull = false;
   if (!bare) catcher_setup(&J);
   J.tiles_x = (r->o.width + TILE - 1) / TILE;
   J.tiles_y = (r->o.height + TILE - 1) / TILE;
