@@ -51,6 +51,12 @@ foreach(pair ${MR_FUZZ_TARGETS})
   endif()
 endforeach()
 
+# The profile corpus starts from the profile the program ships: fuzz.profile_seed fails when the
+# seed and scenes/game-profile.json drift apart (refresh: cp scenes/game-profile.json
+# fuzz/corpus/profile/shipped.json).
+add_test(NAME fuzz.profile_seed COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_SOURCE_DIR}/scenes/game-profile.json
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/corpus/profile/shipped.json)
+
 # fuzz.long: each target runs MR_FUZZ_LONG_SECONDS (default 30, env MR_FUZZ_SECONDS overrides)
 # under libFuzzer in a clang build of its own (build*/fuzz-clang), when clang and its libFuzzer
 # runtime are installed (skipped with a message otherwise). Registered by the normal build only:
