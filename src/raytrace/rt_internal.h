@@ -44,9 +44,14 @@ static inline v3 rt_dir_frame(v3 n, float st, float ct, float u1) {
   v3_basis(n, &t, &b);
   return rt_dir_basis(n, t, b, st, ct, u1);
 }
-static inline v3 rt_dir_cone(v3 axis, float cos_max, const float u[2]) {
+static inline v3 rt_dir_cone_basis(v3 axis, v3 t, v3 b, float cos_max, const float u[2]) {
   float ct = 1.0f - u[0] * (1.0f - cos_max);
-  return rt_dir_frame(axis, sqrtf(rt_maxf(0.0f, 1.0f - ct * ct)), ct, u[1]);
+  return rt_dir_basis(axis, t, b, sqrtf(rt_maxf(0.0f, 1.0f - ct * ct)), ct, u[1]);
+}
+static inline v3 rt_dir_cone(v3 axis, float cos_max, const float u[2]) {
+  v3 t, b;
+  v3_basis(axis, &t, &b);
+  return rt_dir_cone_basis(axis, t, b, cos_max, u);
 }
 static inline v3 rt_dir_cosine(v3 n, const float u[2]) {
   return rt_dir_frame(n, sqrtf(u[0]), sqrtf(rt_maxf(0.0f, 1.0f - u[0])), u[1]);

@@ -204,7 +204,7 @@ v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float *pdf) {
   if (!pdf) return rt_env_eval(e, dir);
   int x, y;
   env_cell(e, dir, &x, &y);
-  if (pdf) *pdf = e->pdf_cells[(size_t)y * e->w + x];
+  *pdf = e->pdf_cells[(size_t)y * e->w + x];
   const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
   return v3_make(c[0], c[1], c[2]);
 }

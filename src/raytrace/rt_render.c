@@ -192,8 +192,7 @@ static bool light_sample(const rt_renderer *r, int li, v3 p, v3 n, const float u
     return *pdf > 0;
   }
   if (L->kind == SCN_LIGHT_SUN) {
-    float ct = 1.0f - u[0] * (1.0f - L->cos_max); /* rt_dir_cone, the basis made once per frame */
-    *wi = rt_dir_basis(L->dir_frame, L->frame_t, L->frame_b, sqrtf(rt_maxf(0.0f, 1.0f - ct * ct)), ct, u[1]);
+    *wi = rt_dir_cone_basis(L->dir_frame, L->frame_t, L->frame_b, L->cos_max, u); /* basis made once per frame */
     *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
     *Le = L->radiance;
     *dist = INFINITY;
@@ -358,6 +357,23 @@ static void screen_bounds(rt_job *J) {
   J->mask = mask;
 }
 
+/* True when pixel (x, y) lies outside what screen_bounds found the posed quads may cover. */
+static bool px_outside(const rt_job *J, int x, int y) {
+  return x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1 ||
+         (J->mask && !J->mask[(size_t)y * J->r->o.width + x]);
+}
+
+/* A ray that can meet nothing but the ground (rt_job.ground_px): the ground quad (y = ground_y,
+ * |x|, |z| ≤ RT_GROUND_HALF, two-sided) intersected directly, as Embree would. */
+static void ground_hit(const rt_renderer *r, v3 org, v3 dir, rt_hit *h) {
+  memset(h, 0, sizeof *h);
+  float t = (r->ground_y - org.y) / dir.y;
+  if (!(t > 0) || !(t < INFINITY)) return; /* parallel, behind, NaN: a miss */
+  float hx = org.x + t * dir.x, hz = org.z + t * dir.z;
+  if (!(fabsf(hx) <= RT_GROUND_HALF && fabsf(hz) <= RT_GROUND_HALF)) return;
+  h->what = 2, h->t = t;
+}
+
 /* The shadow catcher's fast form. The ground's unoccluded irradiance E_u is the same at every
  * ground point when every light is distant (environments: their upper-hemisphere integral,
  * unchanged by turning about Y; suns: L·Ω·cosθ·(1 + cos α)/2 for a cap above the horizon), so
@@ -469,28 +485,14 @@ static void camera_sample(const rt_job *J, rt_pixel_dims *pd, int px, int py, ui
  * start at one eye and pass through one pixel's filter footprint, so the packet traverses
  * the BVH almost as cheaply as one ray. */
 #define RT_PACKET 16
-/* The camera rays of a pixel that sees only the ground or the background (rt_job.ground_px): the
- * ground quad (y = ground_y, |x|, |z| ≤ RT_GROUND_HALF, two-sided) intersected directly. */
-static void camera_ground(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t s0, int n, cam_sample *cs,
-                          rt_hit *hits) {
-  const rt_renderer *r = J->r;
-  for (int j = 0; j < n; j++) {
-    camera_sample(J, pd, px, py, s0 + (uint32_t)j, &cs[j]);
-    memset(&hits[j], 0, sizeof hits[j]);
-    float t = (r->ground_y - cs[j].org.y) / cs[j].dir.y;
-    if (!(t > 0) || !(t < INFINITY)) continue; /* parallel, behind, NaN: a miss */
-    float hx = cs[j].org.x + t * cs[j].dir.x, hz = cs[j].org.z + t * cs[j].dir.z;
-    if (!(fabsf(hx) <= RT_GROUND_HALF && fabsf(hz) <= RT_GROUND_HALF)) continue;
-    hits[j].what = 2, hits[j].t = t;
-  }
-}
-
 static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int px, int py, uint32_t s0,
                           int n, cam_sample *cs, rt_hit *hits) {
   const rt_renderer *r = J->r;
-  if (J->ground_px && (px + 1 < J->cx0 || px > J->cx1 || py + 1 < J->cy0 || py > J->cy1 ||
-                       (J->mask && !J->mask[(size_t)py * r->o.width + px]))) {
-    camera_ground(J, pd, px, py, s0, n, cs, hits);
+  if (J->ground_px && px_outside(J, px, py)) { /* only the ground or the background: no packet */
+    for (int j = 0; j < n; j++) {
+      camera_sample(J, pd, px, py, s0 + (uint32_t)j, &cs[j]);
+      ground_hit(r, cs[j].org, cs[j].dir, &hits[j]);
+    }
     return;
   }
   _Alignas(64) int valid[RT_PACKET];
@@ -845,7 +847,7 @@ static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
   for (int y = y0; y < y1; y++)
     for (int x = x0; x < x1; x++) {
       size_t i = (size_t)y * f->width + x;
-      if (J->cull && (x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1 || (J->mask && !J->mask[i]))) {
+      if (J->cull && px_outside(J, x, y)) {
         if (f->zeroed) continue;
         memset(&f->rgba[i * 4], 0, sizeof(float) * 4);
         if (f->albedo) memset(&f->albedo[i * 3], 0, sizeof(float) * 3);
@@ -913,16 +915,12 @@ static void bare_tile(rt_job *J, rt_thread_stats *st, int tile) {
         v3 org, dir;
         rt_camera_ray(J->cam, r->o.width, r->o.height, x + u2[0], y + u2[1], &org, &dir);
         rt_ctx c;
-        bool ground_px = J->ground_px && (x + 1 < J->cx0 || x > J->cx1 || y + 1 < J->cy0 || y > J->cy1 ||
-                                          (J->mask && !J->mask[(size_t)y * r->o.width + x]));
+        bool ground_px = J->ground_px && px_outside(J, x, y);
         for (int depth = 0; depth < r->o.max_depth; depth++) {
           ctx_init(&c, r, depth ? RT_RAY_BOUNCE : RT_RAY_CAMERA, (uint32_t)depth);
           rt_hit h;
           if (depth == 0 && ground_px) { /* as camera_packet: the ground plane met directly, not traced */
-            memset(&h, 0, sizeof h);
-            float t = (r->ground_y - org.y) / dir.y;
-            if (t > 0 && t < INFINITY && fabsf(org.x + t * dir.x) <= RT_GROUND_HALF && fabsf(org.z + t * dir.z) <= RT_GROUND_HALF)
-              h.what = 2, h.t = t;
+            ground_hit(r, org, dir, &h);
           } else {
             trace(r, &c, org, dir, 0, &h);
             if (depth == 0) st->camera_rays++;

@@ -4,14 +4,9 @@
 # data folder is named in the error, and README.md's C example compiles against the installed
 # pkg-config file and renders a vanilla entity through the library (skipped without
 # ../shared/vanilla). Not in the sanitizer build (the example is not instrumented).
-set -u
+. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
 bin="$1" src="$2" shared="$3"
 build="$(dirname "$bin")"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { echo "FAIL $*"; fail=$((fail + 1)); }
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 prefix="$tmp/prefix"
 
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" 2>&1 && ok || { bad "cmake --install"; cat "$tmp/install.log"; }
@@ -62,5 +57,4 @@ if [ -d "$vanilla" ]; then
 else
   echo "SKIP the vanilla example: $vanilla is absent"
 fi
-echo "cli.install: $pass passed, $fail failed"
-[ $fail = 0 ]
+checks_summary cli.install

@@ -6,13 +6,8 @@
 # scene, a zoo scene with the path and the game look must render (exit 0) under each, and give the
 # image of the machine's own kernels: at most 1 % of the pixels more than 1/255 apart (the kernels
 # round differently where a ray grazes an edge: 3 of 2048 pixels of the metronome differ).
-set -u
+. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
 bin="$1" src="$2"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { echo "FAIL $*"; fail=$((fail + 1)); }
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
 runs=("turntable --size 64x36 --frames 8 --range 0-1 --spp 4"
       "render $src/scenes/zoo/metronome.json --frames 0-1 --look path --size 64x32 --spp 4"
@@ -33,5 +28,4 @@ for r in "${runs[@]}"; do
     done
   done
 done
-echo "isa: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+checks_summary isa

@@ -3,13 +3,8 @@
 # split into 3 shards (scripts/farm/parallel-render) and for frame 4 rendered alone; the progress
 # line gives the mean samples taken (fewer than --spp); --noise is in the scene hash (frames
 # rendered without it are not current for --skip-existing with it); bad targets are usage errors.
-set -u
+. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
 bin="$1" src="$2"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { echo "FAIL $*"; fail=$((fail + 1)); }
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
 scene="$src/scenes/zoo/metronome.json"
 args=(--frames 0-5 --look path --size 64x32 --spp 64 --noise 0.05)
@@ -40,5 +35,4 @@ for v in -0.1 1.5 abc nan; do
   "$bin" render "$scene" --noise "$v" -o x.png >log 2>&1; rc=$?
   [ "$rc" -eq 2 ] && grep -q -- '--noise expects' log && ok || bad "--noise $v: exit $rc $(cat log)"
 done
-echo "cli.noise: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+checks_summary cli.noise

@@ -5,13 +5,8 @@
 # the next renders) byte for byte; progress lines stay in frame order; --skip-existing keeps the
 # frames it should; a write that fails mid-run still ends the run with exit 4 and its message, and
 # no later frame is written.
-set -u
+. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
 bin="$1" src="$2"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { echo "FAIL $*"; fail=$((fail + 1)); }
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
 scene="$src/scenes/zoo/metronome.json"
 common=(render "$scene" --frames 0-5 --look path --size 64x32 --spp 4 --seed 2)
@@ -49,5 +44,4 @@ for q in 0 2; do
 done
 "$bin" "${common[@]}" --write-queue 9 -o x.png >log 2>&1; rc=$?
 [ "$rc" -eq 2 ] && grep -q -- '--write-queue expects 0..8' log && ok || bad "--write-queue 9: exit $rc $(cat log)"
-echo "cli.overlap: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+checks_summary cli.overlap

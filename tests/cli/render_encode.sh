@@ -3,14 +3,9 @@
 # .gif / .png --apng): frame count, size, frame rate and alpha read back with ffprobe; the APNG's
 # frames equal the PNG sequence of the same render pixel for pixel; a killed render leaves no file
 # under the final name; a frame field or --shard with an encoded output is refused (exit 3).
-set -u
+. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
 bin="$1" src="$2"
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { echo "FAIL $*"; fail=$((fail + 1)); }
 command -v ffprobe >/dev/null || { echo "SKIP cli.render_encode: ffprobe is not installed (package ffmpeg)"; exit 77; }
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 cd "$tmp" || exit 1
 common=(--quiet turntable --frames 6 --size 64x48 --spp 2 --seed 3)
 probe() { ffprobe -v error -count_frames -select_streams v:0 -show_entries "stream=$2" -of default=nw=1:nk=1 "$1" 2>/dev/null | tr '\n' ' '; }
@@ -53,5 +48,4 @@ sleep 2
 kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
 [ ! -e killed.webm ] && ok || bad "a killed render left killed.webm"
-echo "cli.render_encode: $pass passed, $fail failed"
-[ $fail = 0 ]
+checks_summary cli.render_encode
