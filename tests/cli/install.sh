@@ -4,7 +4,7 @@
 # data folder is named in the error, and README.md's C example compiles against the installed
 # pkg-config file and renders a vanilla entity through the library (skipped without
 # ../shared/vanilla). Not in the sanitizer build (the example is not instrumented).
-. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
+. "$(dirname "${BASH_SOURCE[0]}")/lib/checks.sh"
 bin="$1" src="$2" shared="$3"
 build="$(dirname "$bin")"
 prefix="$tmp/prefix"

@@ -6,7 +6,7 @@
 # scene, a zoo scene with the path and the game look must render (exit 0) under each, and give the
 # image of the machine's own kernels: at most 1 % of the pixels more than 1/255 apart (the kernels
 # round differently where a ray grazes an edge: 3 of 2048 pixels of the metronome differ).
-. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
+. "$(dirname "${BASH_SOURCE[0]}")/lib/checks.sh"
 bin="$1" src="$2"
 cd "$tmp" || exit 1
 runs=("turntable --size 64x36 --frames 8 --range 0-1 --spp 4"

@@ -3,7 +3,7 @@
 # split into 3 shards (scripts/farm/parallel-render) and for frame 4 rendered alone; the progress
 # line gives the mean samples taken (fewer than --spp); --noise is in the scene hash (frames
 # rendered without it are not current for --skip-existing with it); bad targets are usage errors.
-. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
+. "$(dirname "${BASH_SOURCE[0]}")/lib/checks.sh"
 bin="$1" src="$2"
 cd "$tmp" || exit 1
 scene="$src/scenes/zoo/metronome.json"

@@ -5,7 +5,7 @@
 # the next renders) byte for byte; progress lines stay in frame order; --skip-existing keeps the
 # frames it should; a write that fails mid-run still ends the run with exit 4 and its message, and
 # no later frame is written.
-. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
+. "$(dirname "${BASH_SOURCE[0]}")/lib/checks.sh"
 bin="$1" src="$2"
 cd "$tmp" || exit 1
 scene="$src/scenes/zoo/metronome.json"

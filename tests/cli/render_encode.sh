@@ -3,7 +3,7 @@
 # .gif / .png --apng): frame count, size, frame rate and alpha read back with ffprobe; the APNG's
 # frames equal the PNG sequence of the same render pixel for pixel; a killed render leaves no file
 # under the final name; a frame field or --shard with an encoded output is refused (exit 3).
-. "$(dirname "${BASH_SOURCE[0]}")/checks.sh"
+. "$(dirname "${BASH_SOURCE[0]}")/lib/checks.sh"
 bin="$1" src="$2"
 command -v ffprobe >/dev/null || { echo "SKIP cli.render_encode: ffprobe is not installed (package ffmpeg)"; exit 77; }
 cd "$tmp" || exit 1
