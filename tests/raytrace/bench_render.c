@@ -10,7 +10,7 @@
  * Equal-error runs of (e) (scripts/bench-render), for MODE single/export:
  *   BENCH_SIZE=WxH        film size (default 1920x1080, 480x270 with quick)
  *   BENCH_LIGHTS=uniform  a uniform 0.9 sky + the default key sun (what the tutorial can express)
- *                         instead of the studio sky + sun
+ *                         instead of the studio sky + sun; BENCH_LIGHTS=sky: that sky alone
  *   BENCH_WHITE=1         the mob untextured white (albedo 1, no holes): the tutorial's material
  *   BENCH_EXR=PATH        write the film (linear EXR) for the error measurement
  *   BENCH_NOISE=T         adaptive sampling (rt_options.noise) with SPP as the cap
@@ -18,6 +18,11 @@
  *   BENCH_REPLAY=1        also record the frame's rays and replay them through bare Embree (one at a
  *                         time and in 16-wide packets) against mobrender's own rays/s
  *   BENCH_BG=0            with BENCH_LIGHTS=uniform: the background stays transparent (as Cycles' film)
+ *   BENCH_LIGHT_SCALE=K   with BENCH_LIGHTS=uniform: both lights' intensities times K ((e): 0.5, so
+ *                         that no pixel of the white mob reaches the tutorial's clamp at 1)
+ *   BENCH_TUT_BG=B        with BENCH_EXR: the film composited over a constant background B and
+ *                         encoded as Embree's tutorial writes its frame buffer, floor(255.01 ·
+ *                         clamp(x, 0, 1)) / 255 per channel ((e): both images in one encoding)
  *   BENCH_ENV_OUT=PATH    write the first light's environment table (linear EXR, the studio sky as
  *                         mobrender evaluates it, intensity included) for Cycles' world (f) */
 #include <math.h>
@@ -111,10 +116,17 @@ int main(int argc, char **argv) {
     float az = -25.0f * (3.14159265f / 180.0f), el = 52.0f * (3.14159265f / 180.0f);
     uni[1].direction[0] = sinf(az) * cosf(el), uni[1].direction[1] = sinf(el), uni[1].direction[2] = cosf(az) * cosf(el);
   }
-  bool uniform = single && getenv("BENCH_LIGHTS") && strcmp(getenv("BENCH_LIGHTS"), "uniform") == 0;
+  const char *lights = single ? getenv("BENCH_LIGHTS") : NULL;
+  bool sky_only = lights && strcmp(lights, "sky") == 0;
+  bool uniform = lights && (strcmp(lights, "uniform") == 0 || sky_only);
+  if (uniform && getenv("BENCH_LIGHT_SCALE")) {
+    float k = (float)atof(getenv("BENCH_LIGHT_SCALE"));
+    if (!(k > 0)) return 2;
+    uni[0].intensity *= k, uni[1].intensity *= k;
+  }
   /* camera misses see the 0.9 sky, as the tutorial's do; BENCH_BG=0 keeps them transparent (Cycles' film) */
   if (uniform && !(getenv("BENCH_BG") && strcmp(getenv("BENCH_BG"), "0") == 0)) o.background_visible = true;
-  rt_renderer *r = rt_renderer_create(&o, uniform ? uni : NULL, uniform ? 2 : 0, &d);
+  rt_renderer *r = rt_renderer_create(&o, uniform ? uni : NULL, uniform ? (sky_only ? 1 : 2) : 0, &d);
   if (!r) return 1;
   const char *env_out = single ? getenv("BENCH_ENV_OUT") : NULL;
   if (env_out && r->n_lights > 0 && r->lights[0].kind == SCN_LIGHT_ENV) {
@@ -198,6 +210,17 @@ int main(int argc, char **argv) {
       (void)n2;
     }
     const char *exr = getenv("BENCH_EXR");
+    if (exr && getenv("BENCH_TUT_BG")) { /* (e): the tutorial's image of this film */
+      float bg = (float)atof(getenv("BENCH_TUT_BG"));
+      for (size_t i = 0; i < (size_t)o.width * (size_t)o.height; i++) {
+        float *px = &film.rgba[4 * i];
+        for (int c = 0; c < 3; c++) {
+          float x = px[c] + (1.0f - px[3]) * bg;
+          px[c] = floorf(255.01f * fminf(fmaxf(x, 0.0f), 1.0f)) / 255.0f;
+        }
+        px[3] = 1;
+      }
+    }
     if (exr && !rt_film_write(&film, exr, 0, 0, o.spp, o.seed, NULL, "path", &d)) return 1;
     return 0;
   }
