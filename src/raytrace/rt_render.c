@@ -528,23 +528,53 @@ static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *p
   st->camera_rays += (uint64_t)n;
 }
 
-/* One path from its camera sample and the camera ray's hit. */
-static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t si, const rt_hit *first,
-                        px_acc *acc) {
+/* A path between two vertices: what path_run needs to go on from the ray (org, dir) at `depth`
+ * (paths_packet hands its paths over after their first vertex this way). */
+typedef struct path_st {
+  rt_sampler s;
+  v3 org, dir, L, beta;
+  v3 prev_n, prev_p; /* the vertex the ray left (escaped's MIS) */
+  float cov, prev_pdf;
+  int depth;
+} path_st;
+
+static void path_init(path_st *ps, const cam_sample *cs) {
+  ps->s = cs->s;
+  ps->org = cs->org, ps->dir = cs->dir;
+  ps->L = v3_make(0, 0, 0), ps->beta = v3_make(1, 1, 1);
+  ps->prev_n = v3_make(0, 1, 0), ps->prev_p = v3_make(0, 0, 0);
+  ps->cov = 0, ps->prev_pdf = 0;
+  ps->depth = 0;
+}
+
+/* A finished path's radiance and coverage into the pixel's sums. */
+static void path_finish(rt_thread_stats *st, v3 L, float cov, px_acc *acc) {
+  if (!(isfinite(L.x) && isfinite(L.y) && isfinite(L.z))) {
+    st->nonfinite++;
+    L = v3_make(0, 0, 0);
+  }
+  acc->rgb[0] += L.x, acc->rgb[1] += L.y, acc->rgb[2] += L.z;
+  acc->cov += cov;
+}
+
+/* A path from state ps to its end: `first` is what the ray (ps->org, ps->dir) hits — the camera
+ * ray's hit at depth 0, a bounce ray's after paths_packet. */
+static void path_run(rt_job *J, rt_thread_stats *st, const path_st *ps, uint32_t si, const rt_hit *first,
+                     px_acc *acc) {
   const rt_renderer *r = J->r;
   const rt_options *o = &r->o;
-  rt_sampler s = cs->s;
-  v3 org = cs->org, dir = cs->dir;
-  v3 L = v3_make(0, 0, 0), beta = v3_make(1, 1, 1);
-  float cov = 0, prev_pdf = 0, tnear = 0;
-  v3 prev_n = v3_make(0, 1, 0), prev_p = v3_make(0, 0, 0); /* the vertex the ray left (escaped's MIS) */
+  rt_sampler s = ps->s;
+  v3 org = ps->org, dir = ps->dir;
+  v3 L = ps->L, beta = ps->beta;
+  float cov = ps->cov, prev_pdf = ps->prev_pdf, tnear = 0;
+  v3 prev_n = ps->prev_n, prev_p = ps->prev_p;
   int nl = r->n_lights;
   rt_ctx c;
   /* primary: still on the camera ray (additive layers let it through without a bounce), so a
    * hit gives coverage, a miss shows the background, the ground is the shadow catcher */
-  bool primary = true, use_first = true;
+  bool primary = ps->depth == 0, use_first = true;
   int passes = 0; /* additive layers crossed: they use no path depth */
-  for (int depth = 0;; depth++) {
+  for (int depth = ps->depth;; depth++) {
     rt_hit h;
     if (use_first) {
       h = *first;
@@ -705,12 +735,148 @@ static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t
       beta = v3_scale(beta, 1.0f / (1.0f - q));
     }
   }
-  if (!(isfinite(L.x) && isfinite(L.y) && isfinite(L.z))) {
-    st->nonfinite++;
-    L = v3_make(0, 0, 0);
+  path_finish(st, L, cov, acc);
+}
+
+/* One path from its camera sample and the camera ray's hit. */
+static void path_sample(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t si, const rt_hit *first,
+                        px_acc *acc) {
+  path_st ps;
+  path_init(&ps, cs);
+  path_run(J, st, &ps, si, first, acc);
+}
+
+/* An inactive lane of a 16-wide packet: a well-formed ray all the same (camera_packet). */
+static void lane_off(struct RTCRay16 *ry, int j) {
+  ry->org_x[j] = ry->org_y[j] = ry->org_z[j] = 0, ry->dir_x[j] = ry->dir_z[j] = 0, ry->dir_y[j] = 1;
+  ry->tnear[j] = 0, ry->tfar[j] = -1.0f, ry->time[j] = 0, ry->mask[j] = 0, ry->id[j] = 0, ry->flags[j] = 0;
+}
+static void lane_set(struct RTCRay16 *ry, int j, v3 o, v3 d, float tfar, uint32_t seed) {
+  ry->org_x[j] = o.x, ry->org_y[j] = o.y, ry->org_z[j] = o.z, ry->dir_x[j] = d.x, ry->dir_y[j] = d.y, ry->dir_z[j] = d.z;
+  ry->tnear[j] = 0, ry->tfar[j] = tfar, ry->time[j] = 0, ry->mask[j] = 0xFFFFFFFFu, ry->id[j] = seed, ry->flags[j] = 0;
+}
+
+/* The paths of one camera packet (n ≤ RT_PACKET samples of one pixel), their first vertex in
+ * lockstep: every path whose camera ray met an opaque lit entity surface (most of them) does
+ * that vertex's next-event estimation and BSDF sampling exactly as path_run would, but its shadow
+ * rays go to Embree as one packet per light and its bounce ray in one packet with the others —
+ * rays from one pixel's footprint, toward one sun, traverse the BVH together. The rest (misses,
+ * the ground, rect lights, additive or unlit layers, more than RT_NEE_ALL lights) run path_run
+ * from the camera hit. Each path's radiance is summed in path_run's order and the paths go to
+ * their pixel sums in sample order, so a pixel's bytes depend only on its samples (packets are
+ * made per pixel, never across threads); Embree's packet kernels may round a hit differently
+ * from its single-ray ones, which moves a rare pixel against the unpacketed renderer. */
+static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t s0, int n, const rt_hit *hits,
+                         px_acc *const *accs) {
+  const rt_renderer *r = J->r;
+  const rt_options *o = &r->o;
+  int nl = r->n_lights;
+  path_st ps[RT_PACKET];
+  int mode[RT_PACKET]; /* 0 path_run from the camera hit, 1 go on from the bounce hit, 2 done */
+  _Alignas(64) int sh_valid[RT_NEE_ALL][RT_PACKET], b_valid[RT_PACKET];
+  v3 sh_c[RT_NEE_ALL][RT_PACKET];
+  struct RTCRay16 sh[RT_NEE_ALL];
+  struct RTCRayHit16 bh;
+  bool lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->max_depth >= 1;
+  int n_sh[RT_NEE_ALL] = {0}, n_b = 0;
+  for (int j = 0; j < RT_PACKET; j++) {
+    mode[j] = 0, b_valid[j] = 0;
+    for (int li = 0; li < nl && li < RT_NEE_ALL; li++) sh_valid[li][j] = 0;
+    const rt_hit *h = &hits[j];
+    if (!lockstep || j >= n || h->what != 1) continue;
+    rt_surface sf;
+    rt_surface_eval(h->slot, h->quad, h->u, h->v, &sf);
+    if (sf.additive || sf.unlit || (v3_maxc(sf.albedo) <= 0 && !sf.pbr)) continue;
+    uint32_t si = s0 + (uint32_t)j;
+    path_st *P = &ps[j];
+    path_init(P, &cs[j]);
+    v3 p = v3_add(P->org, v3_scale(P->dir, h->t)), n_ = sf.n;
+    P->cov = 1;
+    P->L = v3_add(P->L, v3_mul(P->beta, sf.emission));
+    v3 wo = v3_scale(P->dir, -1.0f);
+    if (v3_dot(n_, wo) < 0) n_ = v3_scale(n_, -1.0f);
+    /* next-event estimation toward every light (path_run's "every" case, depth 0: no clamp) */
+    float lu[2], sel = 1.0f;
+    rt_sampler_2d(&P->s, lu);
+    for (int li = 0; li < nl; li++) {
+      if (li > 0) rt_sampler_2d(&P->s, lu);
+      if (lu[0] > 0.99999994f) lu[0] = 0.99999994f;
+      v3 wi, Le;
+      float pl, dist;
+      if (!light_sample(r, li, p, n_, lu, &wi, &Le, &pl, &dist)) continue;
+      float pb;
+      v3 f = rt_bsdf_eval(&sf, n_, wo, wi, &pb);
+      if (!(v3_maxc(f) > 0)) continue;
+      uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 0x10000u + ((uint32_t)li << 12));
+      v3 org = offset_origin(p, n_, wi);
+      lane_set(&sh[li], j, org, wi, dist, seed);
+      if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(org, wi, 0, dist, seed, RT_RAY_SHADOW);
+      sh_valid[li][j] = -1, n_sh[li]++;
+      st->shadow_rays++;
+      float w = mis(sel * pl, pb);
+      sh_c[li][j] = v3_scale(v3_mul(v3_mul(P->beta, f), Le), w / (sel * pl));
+    }
+    /* the BSDF direction, Russian roulette, the bounce ray */
+    mode[j] = 2;
+    float bu[2];
+    rt_sampler_2d(&P->s, bu);
+    v3 wi, wgt;
+    float pdf;
+    if (!rt_bsdf_sample(&sf, n_, wo, bu, &wi, &wgt, &pdf)) continue;
+    P->beta = v3_mul(P->beta, wgt);
+    P->prev_pdf = pdf;
+    P->prev_n = n_, P->prev_p = p;
+    P->org = offset_origin(p, n_, wi);
+    P->dir = wi;
+    if (1 >= o->rr_depth) {
+      float q = rt_maxf(0.05f, 1.0f - sqrtf(v3_maxc(P->beta)));
+      uint32_t hr = rt_hash(rt_hash_combine(P->s.pixel_seed ^ si, 0x7a3d0000u));
+      if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) continue;
+      P->beta = v3_scale(P->beta, 1.0f / (1.0f - q));
+    }
+    mode[j] = 1, P->depth = 1;
+    uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 1u);
+    lane_set(&bh.ray, j, P->org, P->dir, INFINITY, seed);
+    bh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID, bh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+    if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(P->org, P->dir, 0, INFINITY, seed, RT_RAY_BOUNCE);
+    b_valid[j] = -1, n_b++;
+    st->bounce_rays++;
   }
-  acc->rgb[0] += L.x, acc->rgb[1] += L.y, acc->rgb[2] += L.z;
-  acc->cov += cov;
+  rt_ctx c;
+  for (int li = 0; li < nl && li < RT_NEE_ALL; li++) {
+    if (!n_sh[li]) continue;
+    for (int j = 0; j < RT_PACKET; j++)
+      if (!sh_valid[li][j]) lane_off(&sh[li], j);
+    ctx_init(&c, r, RT_RAY_SHADOW, 0);
+    rtcOccluded16(sh_valid[li], r->top, &c.ctx, &sh[li]);
+  }
+  rt_hit bhits[RT_PACKET];
+  if (n_b) {
+    for (int j = 0; j < RT_PACKET; j++)
+      if (!b_valid[j]) {
+        lane_off(&bh.ray, j);
+        bh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID, bh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+      }
+    ctx_init(&c, r, RT_RAY_BOUNCE, 0);
+    rtcIntersect16(b_valid, r->top, &c.ctx, &bh);
+  }
+  for (int j = 0; j < n; j++) {
+    uint32_t si = s0 + (uint32_t)j;
+    if (mode[j] == 0) {
+      path_sample(J, st, &cs[j], si, &hits[j], accs[j]);
+      continue;
+    }
+    path_st *P = &ps[j];
+    for (int li = 0; li < nl; li++) /* the unoccluded lights, in path_run's order */
+      if (sh_valid[li][j] && !(sh[li].tfar[j] < 0)) P->L = v3_add(P->L, sh_c[li][j]);
+    if (mode[j] == 2) {
+      path_finish(st, P->L, P->cov, accs[j]);
+      continue;
+    }
+    hit_resolve(r, bh.hit.geomID[j], bh.hit.instID[0][j], bh.hit.primID[j], bh.ray.tfar[j], bh.hit.u[j], bh.hit.v[j],
+                &bhits[j]);
+    path_run(J, st, P, si, &bhits[j], accs[j]);
+  }
 }
 
 /* The deterministic look: the ray through the pixel centre, alpha-blended and additive
@@ -821,10 +987,9 @@ static int adaptive_pixel(rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int
     cam_sample cs[RT_PACKET];
     rt_hit hits[RT_PACKET];
     camera_packet(J, st, pd, x, y, (uint32_t)taken, n, cs, hits);
-    for (int j = 0; j < n; j++) {
-      uint32_t si = (uint32_t)(taken + j);
-      path_sample(J, st, &cs[j], si, &hits[j], &h[(si / RT_ADAPT_PASS) & 1]);
-    }
+    px_acc *accs[RT_PACKET];
+    for (int j = 0; j < n; j++) accs[j] = &h[(((uint32_t)(taken + j)) / RT_ADAPT_PASS) & 1];
+    paths_packet(J, st, cs, (uint32_t)taken, n, hits, accs);
     taken += n;
     if (n == check && taken < o->spp && halves_error(h, 2.0 / taken, expo) < o->noise) break;
   }
@@ -879,7 +1044,9 @@ static void shade_tile(rt_job *J, rt_thread_stats *st, int tile) {
             cam_sample cs[RT_PACKET];
             rt_hit hits[RT_PACKET];
             camera_packet(J, st, &pd, x, y, (uint32_t)s0, n, cs, hits);
-            for (int j = 0; j < n; j++) path_sample(J, st, &cs[j], (uint32_t)(s0 + j), &hits[j], &acc);
+            px_acc *accs[RT_PACKET];
+            for (int j = 0; j < n; j++) accs[j] = &acc;
+            paths_packet(J, st, cs, (uint32_t)s0, n, hits, accs);
           }
         }
         st->samples += (uint64_t)taken;
