@@ -557,6 +557,52 @@ static void path_finish(rt_thread_stats *st, v3 L, float cov, px_acc *acc) {
   acc->cov += cov;
 }
 
+/* Light li's next-event sample at vertex p of sample si (shading normal n on the side of wo, path
+ * throughput beta, selection probability sel, sample point lu): false when it adds nothing, else
+ * the shadow ray (org, wi, dist, seed) and what it adds when that ray is unoccluded (clamped
+ * beyond the first vertex). */
+static inline __attribute__((always_inline)) bool nee_light(const rt_renderer *r, int li, float sel,
+                                                            const float lu[2], uint32_t sample_seed, int depth,
+                                                            const rt_surface *sf, v3 p, v3 n, v3 wo, v3 beta,
+                                                            v3 *org, v3 *wi, float *dist, uint32_t *seed,
+                                                            v3 *contrib) {
+  v3 Le;
+  float pl;
+  if (!light_sample(r, li, p, n, lu, wi, &Le, &pl, dist)) return false;
+  float pb;
+  v3 f = rt_bsdf_eval(sf, n, wo, *wi, &pb);
+  if (!(v3_maxc(f) > 0)) return false;
+  *org = offset_origin(p, n, *wi);
+  *seed = rt_hash_combine(sample_seed, 0x10000u + (uint32_t)depth + ((uint32_t)li << 12));
+  float w = mis(sel * pl, pb);
+  *contrib = clamp_c(v3_scale(v3_mul(v3_mul(beta, f), Le), w / (sel * pl)), depth >= 1 ? r->o.clamp : 0);
+  return true;
+}
+
+/* The BSDF direction at vertex p (its first coordinate also picks the lobe), then Russian
+ * roulette (a hash): the next ray (org, dir), the throughput and that direction's pdf
+ * updated; false when the path ends here. */
+static inline __attribute__((always_inline)) bool vertex_bounce(const rt_options *o, rt_sampler *s, uint32_t si,
+                                                                int depth, const rt_surface *sf, v3 p, v3 n, v3 wo,
+                                                                v3 *beta, v3 *org, v3 *dir, float *pdf) {
+  float bu[2];
+  rt_sampler_2d(s, bu);
+  v3 wi, wgt;
+  if (!rt_bsdf_sample(sf, n, wo, bu, &wi, &wgt, pdf)) return false;
+  *beta = v3_mul(*beta, wgt);
+  *org = offset_origin(p, n, wi);
+  *dir = wi;
+  if (depth + 1 >= o->rr_depth) { /* survival √(throughput), as Cycles: the throughput itself (pbrt)
+                                     * ended paths off a 0.5-albedo mob half the time, and their
+                                     * sky light was a large share of the noise */
+    float q = rt_maxf(0.05f, 1.0f - sqrtf(v3_maxc(*beta)));
+    uint32_t hr = rt_hash(rt_hash_combine(s->pixel_seed ^ si, 0x7a3d0000u + (uint32_t)depth));
+    if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) return false;
+    *beta = v3_scale(*beta, 1.0f / (1.0f - q));
+  }
+  return true;
+}
+
 /* A path from state ps to its end: `first` is what the ray (ps->org, ps->dir) hits — the camera
  * ray's hit at depth 0, a bounce ray's after paths_packet. */
 static void path_run(rt_job *J, rt_thread_stats *st, const path_st *ps, uint32_t si, const rt_hit *first,
@@ -699,41 +745,18 @@ static void path_run(rt_job *J, rt_thread_stats *st, const path_st *ps, uint32_t
     for (; li >= 0 && li < l_end; li++) {
       if (every && li > 0) rt_sampler_2d(&s, lu); /* every light: a pair each */
       if (lu[0] > 0.99999994f) lu[0] = 0.99999994f;
-      v3 wi, Le;
-      float pl, dist;
-      if (light_sample(r, li, p, n, lu, &wi, &Le, &pl, &dist)) {
-        float pb;
-        v3 f = rt_bsdf_eval(&sf, n, wo, wi, &pb);
-        if (v3_maxc(f) > 0) {
-          ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s.pixel_seed ^ si, 0x10000u + (uint32_t)depth + ((uint32_t)li << 12)));
-          st->shadow_rays++;
-          if (!occluded(r, &c, offset_origin(p, n, wi), wi, dist)) {
-            float w = mis(sel * pl, pb);
-            v3 contrib = v3_scale(v3_mul(v3_mul(beta, f), Le), w / (sel * pl));
-            L = v3_add(L, clamp_c(contrib, depth >= 1 ? o->clamp : 0));
-          }
-        }
-      }
+      v3 so, wi, contrib;
+      float dist;
+      uint32_t seed;
+      if (!nee_light(r, li, sel, lu, s.pixel_seed ^ si, depth, &sf, p, n, wo, beta, &so, &wi, &dist, &seed, &contrib))
+        continue;
+      ctx_init(&c, r, RT_RAY_SHADOW, seed);
+      st->shadow_rays++;
+      if (!occluded(r, &c, so, wi, dist)) L = v3_add(L, contrib);
     }
     /* continue the path by BSDF sampling */
-    float bu[2];
-    rt_sampler_2d(&s, bu);
-    v3 wi, wgt;
-    float pdf;
-    if (!rt_bsdf_sample(&sf, n, wo, bu, &wi, &wgt, &pdf)) break;
-    beta = v3_mul(beta, wgt);
-    prev_pdf = pdf;
+    if (!vertex_bounce(o, &s, si, depth, &sf, p, n, wo, &beta, &org, &dir, &prev_pdf)) break;
     prev_n = n, prev_p = p;
-    org = offset_origin(p, n, wi);
-    dir = wi;
-    if (depth + 1 >= o->rr_depth) { /* survival √(throughput), as Cycles: the throughput itself (pbrt)
-                                       * ended paths off a 0.5-albedo mob half the time, and their
-                                       * sky light was a large share of the noise */
-      float q = rt_maxf(0.05f, 1.0f - sqrtf(v3_maxc(beta)));
-      uint32_t hr = rt_hash(rt_hash_combine(s.pixel_seed ^ si, 0x7a3d0000u + (uint32_t)depth));
-      if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) break;
-      beta = v3_scale(beta, 1.0f / (1.0f - q));
-    }
   }
   path_finish(st, L, cov, acc);
 }
@@ -801,39 +824,21 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     for (int li = 0; li < nl; li++) {
       if (li > 0) rt_sampler_2d(&P->s, lu);
       if (lu[0] > 0.99999994f) lu[0] = 0.99999994f;
-      v3 wi, Le;
-      float pl, dist;
-      if (!light_sample(r, li, p, n_, lu, &wi, &Le, &pl, &dist)) continue;
-      float pb;
-      v3 f = rt_bsdf_eval(&sf, n_, wo, wi, &pb);
-      if (!(v3_maxc(f) > 0)) continue;
-      uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 0x10000u + ((uint32_t)li << 12));
-      v3 org = offset_origin(p, n_, wi);
+      v3 org, wi;
+      float dist;
+      uint32_t seed;
+      if (!nee_light(r, li, sel, lu, P->s.pixel_seed ^ si, 0, &sf, p, n_, wo, P->beta, &org, &wi, &dist, &seed,
+                     &sh_c[li][j]))
+        continue;
       lane_set(&sh[li], j, org, wi, dist, seed);
       if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(org, wi, 0, dist, seed, RT_RAY_SHADOW);
       sh_valid[li][j] = -1, n_sh[li]++;
       st->shadow_rays++;
-      float w = mis(sel * pl, pb);
-      sh_c[li][j] = v3_scale(v3_mul(v3_mul(P->beta, f), Le), w / (sel * pl));
     }
     /* the BSDF direction, Russian roulette, the bounce ray */
     mode[j] = 2;
-    float bu[2];
-    rt_sampler_2d(&P->s, bu);
-    v3 wi, wgt;
-    float pdf;
-    if (!rt_bsdf_sample(&sf, n_, wo, bu, &wi, &wgt, &pdf)) continue;
-    P->beta = v3_mul(P->beta, wgt);
-    P->prev_pdf = pdf;
+    if (!vertex_bounce(o, &P->s, si, 0, &sf, p, n_, wo, &P->beta, &P->org, &P->dir, &P->prev_pdf)) continue;
     P->prev_n = n_, P->prev_p = p;
-    P->org = offset_origin(p, n_, wi);
-    P->dir = wi;
-    if (1 >= o->rr_depth) {
-      float q = rt_maxf(0.05f, 1.0f - sqrtf(v3_maxc(P->beta)));
-      uint32_t hr = rt_hash(rt_hash_combine(P->s.pixel_seed ^ si, 0x7a3d0000u));
-      if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) continue;
-      P->beta = v3_scale(P->beta, 1.0f / (1.0f - q));
-    }
     mode[j] = 1, P->depth = 1;
     uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 1u);
     lane_set(&bh.ray, j, P->org, P->dir, INFINITY, seed);
