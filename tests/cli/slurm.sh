@@ -168,9 +168,11 @@ for k in $(seq 0 7); do
 done
 
 # ---- 2. re-submitting only failed tasks: shards 3 and 5 lose their frames and are re-run;
-# every frame is again the single run's, and only theirs were rewritten (a rename: new inodes)
-declare -A inode
-for f in out/default/*.png; do inode[$(basename "$f")]=$(stat -c %i "$f"); done
+# every frame is again the single run's, and only theirs were rewritten. The survivors are
+# stamped with an old mtime first: a rewritten file has a new one (inode numbers do not tell:
+# the file system may give a rewritten frame the inode its deleted predecessor had)
+touch -d '2001-02-03 04:05:06' out/default/*.png
+stamp="$(stat -c %Y out/default/pup.0000.png)"
 for fr in 3 11 19 5 13 21; do rm -f "$(printf 'out/default/pup.%04d.png' "$fr")"; done
 job="$(sbatch --parsable --array=3,5 scripts/farm/slurm-render.sbatch 8 scenes/default.json --frames 0-23 "${tiny[@]}" 2> "$work/sbatch.err")"
 job="${job%%;*}"
@@ -183,7 +185,7 @@ diffs=0; kept=0
 for f in "$work/one"/*.png; do
   b="$(basename "$f")"
   cmp -s "$f" "out/default/$b" || { bad "after --array=3,5: $b differs from the single run (or is missing)"; diffs=1; }
-  [ "$(stat -c %i "out/default/$b" 2>/dev/null)" = "${inode[$b]}" ] && kept=$((kept + 1))
+  [ "$(stat -c %Y "out/default/$b" 2>/dev/null)" = "$stamp" ] && kept=$((kept + 1))
 done
 [ "$diffs" -eq 0 ] && ok
 [ "$kept" -eq 18 ] && ok || bad "--array=3,5 should rewrite 6 frames and keep 18, kept $kept"
@@ -191,9 +193,9 @@ ls out/slurm-"${job}"_3.log out/slurm-"${job}"_5.log >/dev/null 2>&1 && [ "$(ls 
   && ok || bad "--array=3,5 should run tasks 3 and 5 only: $(ls out)"
 
 # ---- 3. --skip-existing: the whole array again after a kill (two frames gone, one cut short):
-# only those three are rendered, the other 21 files stay as they are (same inodes)
+# only those three are rendered, the other 21 files stay as they are (the old mtime stamp)
 if "$bin" render --help 2>/dev/null | grep -q -- '--skip-existing'; then
-  for f in out/default/*.png; do inode[$(basename "$f")]=$(stat -c %i "$f"); done
+  touch -d '2001-02-03 04:05:06' out/default/*.png
   rm -f out/default/pup.0002.png out/default/pup.0017.png
   head -c 300 "$work/one/pup.0009.png" > out/default/pup.0009.png
   job="$(sbatch --parsable --array=0-7 scripts/farm/slurm-render.sbatch 8 scenes/default.json --frames 0-23 "${tiny[@]}" \
@@ -208,7 +210,7 @@ if "$bin" render --help 2>/dev/null | grep -q -- '--skip-existing'; then
   for f in "$work/one"/*.png; do
     b="$(basename "$f")"
     cmp -s "$f" "out/default/$b" || { bad "after --skip-existing: $b differs from the single run (or is missing)"; diffs=1; }
-    [ "$(stat -c %i "out/default/$b" 2>/dev/null)" = "${inode[$b]}" ] && kept=$((kept + 1))
+    [ "$(stat -c %Y "out/default/$b" 2>/dev/null)" = "$stamp" ] && kept=$((kept + 1))
   done
   [ "$diffs" -eq 0 ] && ok
   [ "$kept" -eq 21 ] && ok || bad "--skip-existing should render 3 frames and keep 21, kept $kept"
