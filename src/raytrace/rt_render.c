@@ -423,43 +423,61 @@ static bool sun_misses_casters(const rt_job *J, const rt_light *l, v3 p) {
   return ca < thr - 1e-4f;
 }
 
+/* The catcher's sample of light li (point u) from ground point p: the direction wi and its weight
+ * w (cos / pdf, a sun's radiance included; an environment's radiance is read only where the ray
+ * turns out blocked: catcher_env_weight); false when the sample cannot be blocked (a sun whose
+ * cone misses the casters) or lies below the horizon. */
+static bool catcher_dir(const rt_job *J, int li, const float u[2], v3 p, v3 *wi, float *w) {
+  const rt_renderer *r = J->r;
+  const rt_light *l = &r->lights[li];
+  const v3 up = v3_make(0, 1, 0);
+  if (l->kind == SCN_LIGHT_SUN) {
+    if (sun_misses_casters(J, l, p)) return false; /* no ray of its cone can be blocked: exactly 0 */
+    v3 Le;
+    float pl, dist;
+    light_sample(r, li, p, up, u, wi, &Le, &pl, &dist);
+    *w = lum3(Le) * wi->y / pl;
+  } else {
+    v3 dc = v3_sub(J->catch_c, p);
+    float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r;
+    if (d2 <= rr) { /* inside the sphere: cosine-weighted hemisphere */
+      *wi = rt_dir_cosine(up, u);
+      *w = RT_PI; /* cos / pdf */
+    } else { /* uniform in the sphere's cone */
+      float d = sqrtf(d2), cos_a = sqrtf(rt_maxf(0.0f, 1.0f - rr / d2));
+      *wi = rt_dir_cone(v3_scale(dc, 1.0f / d), cos_a, u);
+      *w = wi->y * 2.0f * RT_PI * (1.0f - cos_a); /* cos / pdf */
+    }
+  }
+  return wi->y > 0 && *w > 0 && isfinite(*w); /* below the horizon: not in E_u */
+}
+
+/* What a blocked catcher sample of light li along wi takes from the ground's light. */
+static double catcher_blocked_w(const rt_renderer *r, int li, v3 wi, float w) {
+  const rt_light *l = &r->lights[li];
+  if (l->kind == SCN_LIGHT_ENV) w *= lum3(rt_env_eval(&l->env, wi));
+  return (double)w / (l->kind == SCN_LIGHT_ENV ? 2 : 1);
+}
+
+/* The catcher's samples per light: environments twice. */
+static int catcher_reps(const rt_light *l) { return l->kind == SCN_LIGHT_ENV ? 2 : 1; }
+
 static void catcher_blocked(const rt_job *J, rt_thread_stats *st, rt_sampler *s, uint32_t si, v3 p, px_acc *acc) {
   const rt_renderer *r = J->r;
   const v3 up = v3_make(0, 1, 0);
   double blocked = 0;
   rt_ctx c;
   for (int li = 0; li < r->n_lights; li++) {
-    const rt_light *l = &r->lights[li];
-    int reps = l->kind == SCN_LIGHT_ENV ? 2 : 1;
+    int reps = catcher_reps(&r->lights[li]);
     for (int k = 0; k < reps; k++) {
       float u[2];
       rt_sampler_2d(s, u);
       v3 wi;
-      float w; /* contribution if blocked, before the light's radiance (env) */
-      if (l->kind == SCN_LIGHT_SUN) {
-        if (sun_misses_casters(J, l, p)) continue; /* no ray of its cone can be blocked: exactly 0 */
-        v3 Le;
-        float pl, dist;
-        light_sample(r, li, p, up, u, &wi, &Le, &pl, &dist);
-        w = lum3(Le) * wi.y / pl;
-      } else {
-        v3 dc = v3_sub(J->catch_c, p);
-        float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r;
-        if (d2 <= rr) { /* inside the sphere: cosine-weighted hemisphere */
-          wi = rt_dir_cosine(up, u);
-          w = RT_PI; /* cos / pdf */
-        } else { /* uniform in the sphere's cone */
-          float d = sqrtf(d2), cos_a = sqrtf(rt_maxf(0.0f, 1.0f - rr / d2));
-          wi = rt_dir_cone(v3_scale(dc, 1.0f / d), cos_a, u);
-          w = wi.y * 2.0f * RT_PI * (1.0f - cos_a); /* cos / pdf */
-        }
-      }
-      if (!(wi.y > 0) || !(w > 0) || !isfinite(w)) continue; /* below the horizon: not in E_u */
+      float w;
+      if (!catcher_dir(J, li, u, p, &wi, &w)) continue;
       ctx_init(&c, r, RT_RAY_SHADOW, rt_hash_combine(s->pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k)));
       st->shadow_rays++;
-      if (!occluded(r, &c, offset_origin(p, up, wi), wi, INFINITY)) continue;
-      if (l->kind == SCN_LIGHT_ENV) w *= lum3(rt_env_eval(&l->env, wi));
-      blocked += (double)w / reps;
+      if (occluded(r, &c, offset_origin(p, up, wi), wi, INFINITY)) blocked += catcher_blocked_w(r, li, wi, w);
     }
   }
   acc->catch_u += J->catch_eu;
@@ -795,17 +813,41 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   const rt_options *o = &r->o;
   int nl = r->n_lights;
   path_st ps[RT_PACKET];
-  int mode[RT_PACKET]; /* 0 path_run from the camera hit, 1 go on from the bounce hit, 2 done */
-  _Alignas(64) int sh_valid[RT_NEE_ALL][RT_PACKET], b_valid[RT_PACKET];
+  int mode[RT_PACKET]; /* 0 path_run from the camera hit, 1 go on from the bounce hit, 2 done, 3 catcher */
+  _Alignas(64) int sh_valid[2 * RT_NEE_ALL][RT_PACKET], b_valid[RT_PACKET];
   v3 sh_c[RT_NEE_ALL][RT_PACKET];
-  struct RTCRay16 sh[RT_NEE_ALL];
+  float ch_w[2 * RT_NEE_ALL][RT_PACKET];
+  struct RTCRay16 sh[2 * RT_NEE_ALL]; /* per light (surfaces), per light and repetition (the catcher) */
   struct RTCRayHit16 bh;
   bool lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->max_depth >= 1;
-  int n_sh[RT_NEE_ALL] = {0}, n_b = 0;
+  bool catch_lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->shadow_catcher && J->catch_fast;
+  int n_sh[2 * RT_NEE_ALL] = {0}, n_b = 0, n_slots = RT_NEE_ALL;
   for (int j = 0; j < RT_PACKET; j++) {
     mode[j] = 0, b_valid[j] = 0;
-    for (int li = 0; li < nl && li < RT_NEE_ALL; li++) sh_valid[li][j] = 0;
+    for (int q = 0; q < 2 * RT_NEE_ALL; q++) sh_valid[q][j] = 0;
     const rt_hit *h = &hits[j];
+    if (j < n && h->what == 2 && catch_lockstep) { /* the shadow catcher's samples (catcher_blocked) */
+      uint32_t si = s0 + (uint32_t)j;
+      path_st *P = &ps[j];
+      path_init(P, &cs[j]);
+      v3 p = v3_add(P->org, v3_scale(P->dir, h->t)), up = v3_make(0, 1, 0);
+      mode[j] = 3, n_slots = 2 * RT_NEE_ALL;
+      for (int li = 0; li < nl; li++)
+        for (int k = 0; k < catcher_reps(&r->lights[li]); k++) {
+          float u[2];
+          rt_sampler_2d(&P->s, u);
+          v3 wi;
+          int q = 2 * li + k;
+          if (!catcher_dir(J, li, u, p, &wi, &ch_w[q][j])) continue;
+          uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k));
+          v3 org = offset_origin(p, up, wi);
+          lane_set(&sh[q], j, org, wi, INFINITY, seed);
+          if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(org, wi, 0, INFINITY, seed, RT_RAY_SHADOW);
+          sh_valid[q][j] = -1, n_sh[q]++;
+          st->shadow_rays++;
+        }
+      continue;
+    }
     if (!lockstep || j >= n || h->what != 1) continue;
     rt_surface sf;
     rt_surface_eval(h->slot, h->quad, h->u, h->v, &sf);
@@ -848,7 +890,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     st->bounce_rays++;
   }
   rt_ctx c;
-  for (int li = 0; li < nl && li < RT_NEE_ALL; li++) {
+  for (int li = 0; li < n_slots; li++) {
     if (!n_sh[li]) continue;
     for (int j = 0; j < RT_PACKET; j++)
       if (!sh_valid[li][j]) lane_off(&sh[li], j);
@@ -872,6 +914,20 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       continue;
     }
     path_st *P = &ps[j];
+    if (mode[j] == 3) { /* the catcher: what its blocked samples take from the ground's light */
+      double blocked = 0;
+      for (int li = 0; li < nl; li++)
+        for (int k = 0; k < catcher_reps(&r->lights[li]); k++) {
+          int q = 2 * li + k;
+          if (sh_valid[q][j] && sh[q].tfar[j] < 0)
+            blocked += catcher_blocked_w(r, li, v3_make(sh[q].dir_x[j], sh[q].dir_y[j], sh[q].dir_z[j]), ch_w[q][j]);
+        }
+      accs[j]->catch_n += 1;
+      accs[j]->catch_u += J->catch_eu;
+      accs[j]->catch_o += J->catch_eu - blocked;
+      path_finish(st, P->L, P->cov, accs[j]);
+      continue;
+    }
     for (int li = 0; li < nl; li++) /* the unoccluded lights, in path_run's order */
       if (sh_valid[li][j] && !(sh[li].tfar[j] < 0)) P->L = v3_add(P->L, sh_c[li][j]);
     if (mode[j] == 2) {
