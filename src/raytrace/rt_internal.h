@@ -261,6 +261,7 @@ struct rt_renderer {
   rt_stats stats;
   int threads;
   struct rt_ray_log *ray_log; /* benchmark: one log per render thread while recording, else NULL */
+  bool lockstep_off;         /* tests: paths_packet hands every path to path_run (raytrace.test_lockstep) */
   frm_frame own_frame;       /* rt_renderer_begin_frame's posed frame */
 };
 

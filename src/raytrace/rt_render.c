@@ -809,8 +809,10 @@ static void lane_set(struct RTCRay16 *ry, int j, v3 o, v3 d, float tfar, uint32_
  * catcher, rect lights, additive or unlit layers, more than RT_NEE_ALL lights) run path_run from
  * the camera hit. Each path's radiance is summed in path_run's order and the paths reach their
  * pixel sums in sample order, so the bytes are those of one path at a time as long as Embree's
- * packet kernels round a hit as its single-ray ones do (they did on every frame compared); and
- * packets are made per pixel, never across threads or tiles, so they do not depend on either. */
+ * packet kernels round a hit as its single-ray ones do (they did on every frame compared, with
+ * the AVX-512, AVX2 and SSE4.2 kernels: raytrace.test_lockstep checks it against
+ * rt_renderer.lockstep_off); and packets are made per pixel, never across threads or tiles, so
+ * they do not depend on either. */
 static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_t s0, int n, const rt_hit *hits,
                          px_acc *const *accs) {
   const rt_renderer *r = J->r;
@@ -823,8 +825,8 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   float ch_w[2 * RT_NEE_ALL][RT_PACKET];
   struct RTCRay16 sh[2 * RT_NEE_ALL]; /* per light (surfaces), per light and repetition (the catcher) */
   struct RTCRayHit16 bh;
-  bool lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->max_depth >= 1;
-  bool catch_lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->shadow_catcher && J->catch_fast;
+  bool lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->max_depth >= 1 && !r->lockstep_off;
+  bool catch_lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->shadow_catcher && J->catch_fast && !r->lockstep_off;
   int n_sh[2 * RT_NEE_ALL] = {0}, n_b = 0, n_slots = RT_NEE_ALL;
   for (int j = 0; j < RT_PACKET; j++) {
     mode[j] = 0, b_valid[j] = 0;
