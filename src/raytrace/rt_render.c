@@ -452,15 +452,15 @@ static bool catcher_dir(const rt_job *J, int li, const float u[2], v3 p, v3 *wi,
   return wi->y > 0 && *w > 0 && isfinite(*w); /* below the horizon: not in E_u */
 }
 
+/* The catcher's samples per light: environments twice. */
+static int catcher_reps(const rt_light *l) { return l->kind == SCN_LIGHT_ENV ? 2 : 1; }
+
 /* What a blocked catcher sample of light li along wi takes from the ground's light. */
 static double catcher_blocked_w(const rt_renderer *r, int li, v3 wi, float w) {
   const rt_light *l = &r->lights[li];
   if (l->kind == SCN_LIGHT_ENV) w *= lum3(rt_env_eval(&l->env, wi));
-  return (double)w / (l->kind == SCN_LIGHT_ENV ? 2 : 1);
+  return (double)w / catcher_reps(l);
 }
-
-/* The catcher's samples per light: environments twice. */
-static int catcher_reps(const rt_light *l) { return l->kind == SCN_LIGHT_ENV ? 2 : 1; }
 
 static void catcher_blocked(const rt_job *J, rt_thread_stats *st, rt_sampler *s, uint32_t si, v3 p, px_acc *acc) {
   const rt_renderer *r = J->r;
@@ -688,7 +688,7 @@ static void path_run(rt_job *J, rt_thread_stats *st, const path_st *ps, uint32_t
          * light is sampled (environments twice): the ratio is noisy when lights are picked at
          * random, and this term covers most pixels of a typical frame */
         for (int li = 0; li < nl; li++) {
-          int reps = r->lights[li].kind == SCN_LIGHT_ENV ? 2 : 1;
+          int reps = catcher_reps(&r->lights[li]);
           for (int k = 0; k < reps; k++) {
             float lu[2];
             rt_sampler_2d(&s, lu);

@@ -19,6 +19,20 @@ static inline bool fx_render(fx_mob *m, const rt_options *o, const rt_camera *ca
   return ok;
 }
 
+/* The auto-framed perspective camera (30°) of frame `frame` around what the renderer posed (after
+ * rt_renderer_begin_frame): margin, elevation and azimuth as in scn_camera. False without bounds. */
+static inline bool fx_auto_camera(const rt_renderer *r, int frame, float margin, float elevation_deg,
+                                  float azimuth_deg, float aspect, rt_camera *cam) {
+  float lo[3], hi[3];
+  if (!rt_renderer_bounds(r, lo, hi)) return false;
+  scn_camera cd;
+  memset(&cd, 0, sizeof cd);
+  cd.auto_frame = true, cd.margin = margin, cd.fov_deg = 30, cd.elevation_deg = elevation_deg;
+  cd.azimuth_deg = azimuth_deg;
+  rt_camera_setup(&cd, frame, lo, hi, aspect, cam);
+  return true;
+}
+
 /* A camera looking along `fwd` at `target` from `dist` blocks, orthographic with the given
  * view height (0 = perspective 30°). */
 static inline void fx_camera(rt_camera *c, float tx, float ty, float tz, float fx, float fy, float fz, float dist,

@@ -127,13 +127,8 @@ int main(void) {
       const anim_frame *fr = &m->frame;
       rt_film film;
       rt_film_init(&film, 64, 48, 0);
-      float lo[3], hi[3];
-      scn_camera cd;
-      memset(&cd, 0, sizeof cd);
-      cd.auto_frame = true, cd.margin = 0.3f, cd.fov_deg = 30, cd.elevation_deg = 20, cd.azimuth_deg = 35;
       rt_camera cam;
-      if (r && rt_renderer_begin_frame(r, &fr, 1, 2, &d) && rt_renderer_bounds(r, lo, hi)) {
-        rt_camera_setup(&cd, 2, lo, hi, 64.0f / 48.0f, &cam);
+      if (r && rt_renderer_begin_frame(r, &fr, 1, 2, &d) && fx_auto_camera(r, 2, 0.3f, 20, 35, 64.0f / 48.0f, &cam)) {
         if (rt_renderer_render(r, &cam, &film, &d)) {
           img2[k] = malloc(sizeof(float) * 4 * 64 * 48);
           memcpy(img2[k], film.rgba, sizeof(float) * 4 * 64 * 48);
@@ -176,14 +171,9 @@ int main(void) {
       rt_renderer *r = rt_renderer_create(&o, NULL, 0, &d);
       rt_film film;
       rt_film_init(&film, S, S, 0);
-      float lo[3], hi[3];
-      scn_camera cd;
-      memset(&cd, 0, sizeof cd);
-      cd.auto_frame = true, cd.margin = 0.05f, cd.fov_deg = 30, cd.elevation_deg = 35, cd.azimuth_deg = 20;
       rt_camera cam;
       for (int f = 0; r && f < 2; f++) /* the second frame rebuilds warm slots */
-        if (rt_renderer_begin_frame(r, cf, NC, f, &d) && rt_renderer_bounds(r, lo, hi)) {
-          rt_camera_setup(&cd, 0, lo, hi, 1.0f, &cam);
+        if (rt_renderer_begin_frame(r, cf, NC, f, &d) && fx_auto_camera(r, 0, 0.05f, 35, 20, 1.0f, &cam)) {
           if (f == 1 && rt_renderer_render(r, &cam, &film, &d)) {
             CHECK_INT(rt_renderer_stats(r)->n_entities, NC);
             ci[t] = malloc(sizeof(float) * 4 * S * S);

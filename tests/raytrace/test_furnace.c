@@ -46,13 +46,8 @@ int main(void) {
   rt_film film;
   CHECK(rt_film_init(&film, o.width, o.height, 0));
   CHECK(r && rt_renderer_begin_frame(r, &fr, 1, 0, &d));
-  float bmin[3], bmax[3];
-  CHECK(r && rt_renderer_bounds(r, bmin, bmax));
-  scn_camera cd;
-  memset(&cd, 0, sizeof cd);
-  cd.auto_frame = true, cd.margin = 0.05f, cd.fov_deg = 30, cd.elevation_deg = 25, cd.azimuth_deg = 35;
   rt_camera cam;
-  rt_camera_setup(&cd, 0, bmin, bmax, 1.0f, &cam);
+  CHECK(r && fx_auto_camera(r, 0, 0.05f, 25, 35, 1.0f, &cam));
   CHECK(r && rt_renderer_render(r, &cam, &film, &d));
   double sum = 0, lo = 1e9, hi = -1e9;
   int n = 0, n_bg = 0;
@@ -89,12 +84,10 @@ int main(void) {
     ob.spp = 4;
     rt_renderer *rb = rt_renderer_create(&ob, &env, 1, &d);
     const anim_frame *bf = &b->frame;
-    float blo[3], bhi[3];
     rt_camera bc;
     double worst = 0;
     int covered = 0;
-    if (rb && rt_renderer_begin_frame(rb, &bf, 1, 0, &d) && rt_renderer_bounds(rb, blo, bhi)) {
-      rt_camera_setup(&cd, 0, blo, bhi, 1.0f, &bc);
+    if (rb && rt_renderer_begin_frame(rb, &bf, 1, 0, &d) && fx_auto_camera(rb, 0, 0.05f, 25, 35, 1.0f, &bc)) {
       CHECK(rt_renderer_render(rb, &bc, &film, &d));
       for (int i = 0; i < ob.width * ob.height; i++)
         if (film.rgba[i * 4 + 3] == 1.0f) {

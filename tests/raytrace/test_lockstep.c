@@ -41,13 +41,8 @@ static float *render(fx_mob *m, const rt_options *o, const scn_light *lights, in
     r->lockstep_off = off;
     const anim_frame *fr = &m->frame;
     CHECK(rt_renderer_begin_frame(r, &fr, 1, 0, &d));
-    float lo[3], hi[3];
-    CHECK(rt_renderer_bounds(r, lo, hi));
-    scn_camera cd;
-    memset(&cd, 0, sizeof cd);
-    cd.auto_frame = true, cd.margin = 0.1f, cd.fov_deg = 30, cd.elevation_deg = 25, cd.azimuth_deg = 35;
     rt_camera cam;
-    rt_camera_setup(&cd, 0, lo, hi, (float)W / H, &cam);
+    CHECK(fx_auto_camera(r, 0, 0.1f, 25, 35, (float)W / H, &cam));
     rt_film f;
     CHECK(rt_film_init(&f, W, H, 0));
     CHECK(rt_renderer_render(r, &cam, &f, &d));

@@ -29,13 +29,8 @@ int main(void) {
   if (!r) return check_summary("raytrace.replay");
   const anim_frame *fr = &m->frame;
   CHECK(rt_renderer_begin_frame(r, &fr, 1, 0, &d));
-  float lo[3], hi[3];
-  CHECK(rt_renderer_bounds(r, lo, hi));
-  scn_camera cd;
-  memset(&cd, 0, sizeof cd);
-  cd.auto_frame = true, cd.margin = 0.05f, cd.fov_deg = 30, cd.elevation_deg = 20, cd.azimuth_deg = 35;
   rt_camera cam;
-  rt_camera_setup(&cd, 0, lo, hi, 40.0f / 30.0f, &cam);
+  CHECK(fx_auto_camera(r, 0, 0.05f, 20, 35, 40.0f / 30.0f, &cam));
   rt_film a, b;
   CHECK(rt_film_init(&a, o.width, o.height, 0) && rt_film_init(&b, o.width, o.height, 0));
   uint64_t n = 1;
