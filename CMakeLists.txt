@@ -111,6 +111,23 @@ else()
 endif()
 mr_add_module(mr_frame    ${CMAKE_SOURCE_DIR}/src/frame    mr_anim Threads::Threads)
 mr_add_module(mr_raytrace ${CMAKE_SOURCE_DIR}/src/raytrace mr_frame mr_img embree Threads::Threads)
+# The render kernels a second time for x86-64-v3 (AVX2, FMA, BMI2), chosen at run time by the CPU
+# (src/raytrace/isa/rt_v3.h, rt_isa.c): 5–8 % faster, the same bytes. No contraction of a
+# multiply and an add into an FMA in either copy (gcc's ISO C default; clang's is to fuse).
+# -fno-math-errno: sqrtf is one instruction, not a branch to libm for errno (same results),
+# which lets paths_packet's loops over a packet's lanes vectorize.
+target_compile_options(mr_raytrace PRIVATE -ffp-contract=off -fno-math-errno)
+option(MR_RT_V3 "Also build the render kernels for x86-64-v3, chosen at run time" ON)
+include(CheckCCompilerFlag)
+if(MR_RT_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  check_c_compiler_flag(-march=x86-64-v3 MR_CC_HAS_X86_64_V3)
+  if(MR_CC_HAS_X86_64_V3)
+    file(GLOB MR_RT_V3_SRCS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/raytrace/isa/*.c)
+    target_sources(mr_raytrace PRIVATE ${MR_RT_V3_SRCS})
+    set_source_files_properties(${MR_RT_V3_SRCS} PROPERTIES COMPILE_OPTIONS "-march=x86-64-v3")
+    target_compile_definitions(mr_raytrace PRIVATE MR_RT_HAVE_V3)
+  endif()
+endif()
 
 # job: the library behind every command (include/mobrender.h, the public C API).
 mr_add_module(mr_job ${CMAKE_SOURCE_DIR}/src/job mr_raytrace mr_frame mr_img)

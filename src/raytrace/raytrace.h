@@ -29,7 +29,8 @@ enum {
   RT_E_OUTPUT = 5004,        /* an image or export file could not be written */
   RT_W_NONFINITE = 5005,     /* non-finite samples were zeroed (count in the message) */
   /* 5006 (frame lists) and 5008 (output patterns) are img_seq.h's */
-  RT_W_EMPTY = 5007          /* nothing visible to render or frame */
+  RT_W_EMPTY = 5007,         /* nothing visible to render or frame */
+  RT_W_ISA = 5009            /* MR_RT_ISA asks for render kernels this CPU or build cannot run */
 };
 
 /* Looks. */

@@ -9,25 +9,30 @@
 #include <stdint.h>
 #include <string.h>
 
-/* sin(2πu) and cos(2πu) for any finite u (exact quadrant reduction on the turn fraction).
- * Branch-free: the quadrant of a random u is unpredictable, a mispredicted branch costs more
- * than the polynomials. */
-static inline void rt_sincos_turn(float u, float *s, float *c) {
-  float t = (u - floorf(u)) * 4.0f; /* [0, 4] */
+/* sin(t·π/2) and cos(t·π/2) for t ≥ 0 in quarter turns (accurate while t is small: a sample
+ * u ∈ [0, 1) gives t = 4u exactly). Branch-free and without memory (the selects are bit masks):
+ * the quadrant of a random u is unpredictable, and a loop of these over a packet's lanes
+ * vectorizes (paths_packet). */
+static inline void rt_sincos_quarter(float t, float *s, float *c) {
   int q = (int)(t + 0.5f);
   float x = (t - (float)q) * 1.57079632679489662f, x2 = x * x; /* [−π/4, π/4] */
-  float v[2];
-  v[0] = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880)))));
-  v[1] = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320))));
+  float v0 = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880)))));
+  float v1 = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320))));
   /* quadrant q: (sin, cos) = (v0, v1), (v1, −v0), (−v0, −v1), (−v1, v0) */
-  float sv = v[q & 1], cv = v[(q & 1) ^ 1];
-  uint32_t sb, cb;
-  memcpy(&sb, &sv, 4);
-  memcpy(&cb, &cv, 4);
+  uint32_t b0, b1;
+  memcpy(&b0, &v0, 4);
+  memcpy(&b1, &v1, 4);
+  uint32_t odd = 0u - (uint32_t)(q & 1);
+  uint32_t sb = (b0 & ~odd) | (b1 & odd), cb = (b1 & ~odd) | (b0 & odd);
   sb ^= (uint32_t)(q & 2) << 30;
   cb ^= (uint32_t)((q ^ (q >> 1)) & 1) << 31;
   memcpy(s, &sb, 4);
   memcpy(c, &cb, 4);
+}
+
+/* sin(2πu) and cos(2πu) for any finite u (exact quadrant reduction on the turn fraction). */
+static inline void rt_sincos_turn(float u, float *s, float *c) {
+  rt_sincos_quarter((u - floorf(u)) * 4.0f, s, c); /* [0, 4] */
 }
 
 /* atan(x) for x in [0, 1] (A&S 4.4.49, |error| < 2e-8). */

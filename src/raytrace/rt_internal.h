@@ -32,11 +32,12 @@ static inline void v3_basis(v3 n, v3 *t, v3 *b) {
   *b = v3_make(c, s + n.y * n.y * a, -n.y);
 }
 
-/* Directions from a 2D sample u around a unit axis n: (sinθ, cosθ) given, φ = 2π·u1; uniform
- * in the cone cosθ ≥ cos_max (pdf 1 / 2π(1 − cos_max)); cosine-weighted (pdf cosθ/π). */
+/* Directions from a 2D sample u ∈ [0, 1)² around a unit axis n: (sinθ, cosθ) given, φ = 2π·u1;
+ * uniform in the cone cosθ ≥ cos_max (pdf 1 / 2π(1 − cos_max)); cosine-weighted (pdf cosθ/π).
+ * u1 ≥ 0 is a sample, so φ needs no reduction (rt_sincos_turn's u − floor(u) is u itself). */
 static inline v3 rt_dir_basis(v3 n, v3 t, v3 b, float st, float ct, float u1) { /* (t, b, n) given */
   float sp, cp;
-  rt_sincos_turn(u1, &sp, &cp);
+  rt_sincos_quarter(u1 * 4.0f, &sp, &cp);
   return v3_add(v3_add(v3_scale(t, st * cp), v3_scale(b, st * sp)), v3_scale(n, ct));
 }
 static inline v3 rt_dir_frame(v3 n, float st, float ct, float u1) {
@@ -262,8 +263,22 @@ struct rt_renderer {
   int threads;
   struct rt_ray_log *ray_log; /* benchmark: one log per render thread while recording, else NULL */
   bool lockstep_off;         /* tests: paths_packet hands every path to path_run (raytrace.test_lockstep) */
+  int isa;                   /* the render kernels: RT_ISA_* (rt_isa_choose at creation; tests may set it) */
   frm_frame own_frame;       /* rt_renderer_begin_frame's posed frame */
 };
+
+/* rt_isa.c: the render kernels exist twice, for baseline x86-64 (or any other CPU) and, where
+ * the compiler can make it (MR_RT_HAVE_V3), for x86-64-v3 (AVX2, FMA, BMI2: isa/rt_v3.h). Both
+ * give the same bytes; v3 is 5–8 % faster. rt_isa_choose picks the best this CPU runs, or what
+ * MR_RT_ISA says (auto, baseline, x86-64-v3; a warning RT_W_ISA when it cannot be had). */
+enum { RT_ISA_BASELINE = 0, RT_ISA_X86_64_V3 = 1 };
+bool rt_isa_available(int isa);
+const char *rt_isa_name(int isa);
+int rt_isa_choose(mr_diags *diags);
+#if defined(MR_RT_HAVE_V3) && !defined(RT_ISA_V3)
+bool rt_renderer_render_v3(rt_renderer *r, const rt_camera *cam, rt_film *film, mr_diags *diags);
+double rt_renderer_bench_bare_v3(rt_renderer *r, const rt_camera *cam, mr_diags *diags);
+#endif
 
 /* rt_scene.c */
 void rt_embree_error(void *user, enum RTCError code, const char *str);

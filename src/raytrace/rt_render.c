@@ -174,29 +174,40 @@ static float light_sel(const rt_renderer *r, int li, v3 p, v3 n) {
   return sel_prob(r->n_lights, li, w, sum);
 }
 
+/* The lights whose sampled direction depends on the point through its normal alone (a cosine-
+ * sampled environment) or not at all (a sun): paths_packet makes those directions for all of a
+ * packet's paths in one loop over the lanes (light_dir), then finishes each (light_finish). */
+static bool light_lanes(const rt_light *L) { return (L->kind == SCN_LIGHT_ENV && L->env.cosine) || L->kind == SCN_LIGHT_SUN; }
+static inline __attribute__((always_inline)) v3 light_dir(const rt_light *L, v3 n, const float u[2]) {
+  if (L->kind == SCN_LIGHT_SUN) return rt_dir_cone_basis(L->dir_frame, L->frame_t, L->frame_b, L->cos_max, u); /* basis made once per frame */
+  return rt_dir_cosine(n, u);
+}
+static inline __attribute__((always_inline)) bool light_finish(const rt_light *L, v3 n, v3 wi, v3 *Le, float *pdf,
+                                                               float *dist) {
+  *dist = INFINITY;
+  if (L->kind == SCN_LIGHT_SUN) {
+    *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
+    *Le = L->radiance;
+    return true;
+  }
+  *pdf = rt_maxf(0.0f, v3_dot(n, wi)) * RT_INV_PI;
+  *Le = L->env.uniform ? L->env.value : rt_env_eval(&L->env, wi);
+  return *pdf > 0;
+}
+
 /* Samples light `li` from point p with normal n (the side being lit): direction, radiance,
  * solid-angle pdf (without selection), distance. */
 static bool light_sample(const rt_renderer *r, int li, v3 p, v3 n, const float u[2], v3 *wi, v3 *Le,
                          float *pdf, float *dist) {
   const rt_light *L = &r->lights[li];
-  if (L->kind == SCN_LIGHT_ENV && L->env.cosine) {
-    *wi = rt_dir_cosine(n, u);
-    *pdf = rt_maxf(0.0f, v3_dot(n, *wi)) * RT_INV_PI;
-    *Le = L->env.uniform ? L->env.value : rt_env_eval(&L->env, *wi);
-    *dist = INFINITY;
-    return *pdf > 0;
+  if (light_lanes(L)) {
+    *wi = light_dir(L, n, u);
+    return light_finish(L, n, *wi, Le, pdf, dist);
   }
   if (L->kind == SCN_LIGHT_ENV) {
     *Le = rt_env_sample(&L->env, u, wi, pdf);
     *dist = INFINITY;
     return *pdf > 0;
-  }
-  if (L->kind == SCN_LIGHT_SUN) {
-    *wi = rt_dir_cone_basis(L->dir_frame, L->frame_t, L->frame_b, L->cos_max, u); /* basis made once per frame */
-    *pdf = 1.0f / (2.0f * RT_PI * (1.0f - L->cos_max));
-    *Le = L->radiance;
-    *dist = INFINITY;
-    return true;
   }
   v3 q = v3_add(L->p, v3_add(v3_scale(L->u, u[0]), v3_scale(L->v, u[1])));
   v3 dv = v3_sub(q, p);
@@ -576,9 +587,24 @@ static void path_finish(rt_thread_stats *st, v3 L, float cov, px_acc *acc) {
 }
 
 /* Light li's next-event sample at vertex p of sample si (shading normal n on the side of wo, path
- * throughput beta, selection probability sel, sample point lu): false when it adds nothing, else
- * the shadow ray (org, wi, dist, seed) and what it adds when that ray is unoccluded (clamped
- * beyond the first vertex). */
+ * throughput beta, selection probability sel), given the light's sample (direction wi, radiance Le,
+ * pdf pl, distance dist: light_sample): false when it adds nothing, else the shadow ray (org, wi,
+ * dist, seed) and what it adds when that ray is unoccluded (clamped beyond the first vertex). */
+static inline __attribute__((always_inline)) bool nee_from(const rt_renderer *r, int li, float sel,
+                                                           uint32_t sample_seed, int depth, const rt_surface *sf,
+                                                           v3 p, v3 n, v3 wo, v3 beta, v3 wi, v3 Le, float pl,
+                                                           v3 *org, uint32_t *seed, v3 *contrib) {
+  float pb;
+  v3 f = rt_bsdf_eval(sf, n, wo, wi, &pb);
+  if (!(v3_maxc(f) > 0)) return false;
+  *org = offset_origin(p, n, wi);
+  *seed = rt_hash_combine(sample_seed, 0x10000u + (uint32_t)depth + ((uint32_t)li << 12));
+  float w = mis(sel * pl, pb);
+  *contrib = clamp_c(v3_scale(v3_mul(v3_mul(beta, f), Le), w / (sel * pl)), depth >= 1 ? r->o.clamp : 0);
+  return true;
+}
+
+/* The same from the light's sample point lu. */
 static inline __attribute__((always_inline)) bool nee_light(const rt_renderer *r, int li, float sel,
                                                             const float lu[2], uint32_t sample_seed, int depth,
                                                             const rt_surface *sf, v3 p, v3 n, v3 wo, v3 beta,
@@ -587,19 +613,27 @@ static inline __attribute__((always_inline)) bool nee_light(const rt_renderer *r
   v3 Le;
   float pl;
   if (!light_sample(r, li, p, n, lu, wi, &Le, &pl, dist)) return false;
-  float pb;
-  v3 f = rt_bsdf_eval(sf, n, wo, *wi, &pb);
-  if (!(v3_maxc(f) > 0)) return false;
-  *org = offset_origin(p, n, *wi);
-  *seed = rt_hash_combine(sample_seed, 0x10000u + (uint32_t)depth + ((uint32_t)li << 12));
-  float w = mis(sel * pl, pb);
-  *contrib = clamp_c(v3_scale(v3_mul(v3_mul(beta, f), Le), w / (sel * pl)), depth >= 1 ? r->o.clamp : 0);
+  return nee_from(r, li, sel, sample_seed, depth, sf, p, n, wo, beta, *wi, Le, pl, org, seed, contrib);
+}
+
+/* Russian roulette after a bounce (a hash of the sample and depth): false when the path ends,
+ * else the throughput scaled by 1 / survival. */
+static inline __attribute__((always_inline)) bool roulette(const rt_options *o, const rt_sampler *s, uint32_t si,
+                                                           int depth, v3 *beta) {
+  if (depth + 1 >= o->rr_depth) { /* survival √(throughput), as Cycles: the throughput itself (pbrt)
+                                     * ended paths off a 0.5-albedo mob half the time, and their
+                                     * sky light was a large share of the noise */
+    float q = rt_maxf(0.05f, 1.0f - sqrtf(v3_maxc(*beta)));
+    uint32_t hr = rt_hash(rt_hash_combine(s->pixel_seed ^ si, 0x7a3d0000u + (uint32_t)depth));
+    if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) return false;
+    *beta = v3_scale(*beta, 1.0f / (1.0f - q));
+  }
   return true;
 }
 
 /* The BSDF direction at vertex p (its first coordinate also picks the lobe), then Russian
- * roulette (a hash): the next ray (org, dir), the throughput and that direction's pdf
- * updated; false when the path ends here. */
+ * roulette: the next ray (org, dir), the throughput and that direction's pdf updated; false
+ * when the path ends here. */
 static inline __attribute__((always_inline)) bool vertex_bounce(const rt_options *o, rt_sampler *s, uint32_t si,
                                                                 int depth, const rt_surface *sf, v3 p, v3 n, v3 wo,
                                                                 v3 *beta, v3 *org, v3 *dir, float *pdf) {
@@ -610,15 +644,7 @@ static inline __attribute__((always_inline)) bool vertex_bounce(const rt_options
   *beta = v3_mul(*beta, wgt);
   *org = offset_origin(p, n, wi);
   *dir = wi;
-  if (depth + 1 >= o->rr_depth) { /* survival √(throughput), as Cycles: the throughput itself (pbrt)
-                                     * ended paths off a 0.5-albedo mob half the time, and their
-                                     * sky light was a large share of the noise */
-    float q = rt_maxf(0.05f, 1.0f - sqrtf(v3_maxc(*beta)));
-    uint32_t hr = rt_hash(rt_hash_combine(s->pixel_seed ^ si, 0x7a3d0000u + (uint32_t)depth));
-    if ((float)(hr >> 8) * (1.0f / 16777216.0f) < q) return false;
-    *beta = v3_scale(*beta, 1.0f / (1.0f - q));
-  }
-  return true;
+  return roulette(o, s, si, depth, beta);
 }
 
 /* A path from state ps to its end: `first` is what the ray (ps->org, ps->dir) hits — the camera
@@ -807,7 +833,12 @@ static void lane_set(struct RTCRay16 *ry, int j, v3 o, v3 d, float tfar, uint32_
  * pixel have scattered, and sparse, incoherent packets cost Embree more than single rays
  * (measured: all vertices in lockstep was 4 % slower). The rest (misses, the ground without a
  * catcher, rect lights, additive or unlit layers, more than RT_NEE_ALL lights) run path_run from
- * the camera hit. Each path's radiance is summed in path_run's order and the paths reach their
+ * the camera hit. At surfaces the work goes in phases over the lanes: the hits' surfaces and every
+ * sample point (in path_run's order per path), then the directions toward the cosine-sampled sky
+ * and the suns and the Lambert bounce directions for all 16 lanes in one branch-free loop each
+ * (vectorized: 8 lanes at a time with the x86-64-v3 kernels, 4 with baseline SSE2; the same
+ * operations per lane as the scalar code, so the same bytes), then each path's light samples,
+ * MIS weights and rays. Each path's radiance is summed in path_run's order and the paths reach their
  * pixel sums in sample order, so the bytes are those of one path at a time as long as Embree's
  * packet kernels round a hit as its single-ray ones do (they did on every frame compared, with
  * the AVX-512, AVX2 and SSE4.2 kernels: raytrace.test_lockstep checks it against
@@ -827,9 +858,18 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   struct RTCRayHit16 bh;
   bool lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->max_depth >= 1 && !r->lockstep_off;
   bool catch_lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->shadow_catcher && J->catch_fast && !r->lockstep_off;
-  int n_sh[2 * RT_NEE_ALL] = {0}, n_b = 0, n_slots = RT_NEE_ALL;
+  int n_sh[2 * RT_NEE_ALL] = {0}, n_b = 0, n_slots = RT_NEE_ALL, n_surf = 0;
+  /* the surface lanes' vertex, structure of arrays for the loops over lanes */
+  rt_surface sfs[RT_PACKET];
+  v3 vp[RT_PACKET], vwo[RT_PACKET];
+  float nx[RT_PACKET], ny[RT_PACKET], nz[RT_PACKET], bu0[RT_PACKET], bu1[RT_PACKET];
+  float lu0[RT_NEE_ALL][RT_PACKET], lu1[RT_NEE_ALL][RT_PACKET];
+  float wx[RT_NEE_ALL][RT_PACKET], wy[RT_NEE_ALL][RT_PACKET], wz[RT_NEE_ALL][RT_PACKET];
+  float bx[RT_PACKET], by[RT_PACKET], bz[RT_PACKET];
   for (int j = 0; j < RT_PACKET; j++) {
     mode[j] = 0, b_valid[j] = 0;
+    nx[j] = 0, ny[j] = 1, nz[j] = 0, bu0[j] = bu1[j] = 0;
+    for (int li = 0; li < RT_NEE_ALL; li++) lu0[li][j] = lu1[li][j] = 0;
     for (int q = 0; q < 2 * RT_NEE_ALL; q++) sh_valid[q][j] = 0;
     const rt_hit *h = &hits[j];
     if (j < n && h->what == 2 && catch_lockstep) { /* the shadow catcher's samples (catcher_blocked) */
@@ -855,37 +895,101 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       continue;
     }
     if (!lockstep || j >= n || h->what != 1) continue;
-    rt_surface sf;
-    rt_surface_eval(h->slot, h->quad, h->u, h->v, &sf);
-    if (sf.additive || sf.unlit || (v3_maxc(sf.albedo) <= 0 && !sf.pbr)) continue;
-    uint32_t si = s0 + (uint32_t)j;
+    rt_surface *sf = &sfs[j];
+    rt_surface_eval(h->slot, h->quad, h->u, h->v, sf);
+    if (sf->additive || sf->unlit || (v3_maxc(sf->albedo) <= 0 && !sf->pbr)) continue;
     path_st *P = &ps[j];
     path_init(P, &cs[j]);
-    v3 p = v3_add(P->org, v3_scale(P->dir, h->t)), n_ = sf.n;
+    vp[j] = v3_add(P->org, v3_scale(P->dir, h->t));
+    v3 n_ = sf->n;
     P->cov = 1;
-    P->L = v3_add(P->L, v3_mul(P->beta, sf.emission));
-    v3 wo = v3_scale(P->dir, -1.0f);
-    if (v3_dot(n_, wo) < 0) n_ = v3_scale(n_, -1.0f);
-    /* next-event estimation toward every light (path_run's "every" case, depth 0: no clamp) */
-    float lu[2], sel = 1.0f;
-    rt_sampler_2d(&P->s, lu);
+    P->L = v3_add(P->L, v3_mul(P->beta, sf->emission));
+    vwo[j] = v3_scale(P->dir, -1.0f);
+    if (v3_dot(n_, vwo[j]) < 0) n_ = v3_scale(n_, -1.0f);
+    nx[j] = n_.x, ny[j] = n_.y, nz[j] = n_.z;
+    /* the sample points of every light (path_run's "every" case), then the BSDF's, in path_run's order */
     for (int li = 0; li < nl; li++) {
-      if (li > 0) rt_sampler_2d(&P->s, lu);
+      float lu[2];
+      rt_sampler_2d(&P->s, lu);
       if (lu[0] > 0.99999994f) lu[0] = 0.99999994f;
-      v3 org, wi;
-      float dist;
+      lu0[li][j] = lu[0], lu1[li][j] = lu[1];
+    }
+    float bu[2];
+    rt_sampler_2d(&P->s, bu);
+    bu0[j] = bu[0], bu1[j] = bu[1];
+    mode[j] = 2, n_surf++;
+  }
+  if (n_surf) {
+    /* the directions toward the sky and suns, and the Lambert bounce directions, for all lanes in
+     * one loop each (the compiler vectorizes them; idle lanes compute a harmless direction) */
+    for (int li = 0; li < nl; li++) { /* light_dir's two cases, each its own loop */
+      const rt_light *L = &r->lights[li];
+      if (!light_lanes(L)) continue;
+      if (L->kind == SCN_LIGHT_SUN) {
+        v3 ax = L->dir_frame, t = L->frame_t, b = L->frame_b;
+        float cm = L->cos_max;
+        for (int j = 0; j < RT_PACKET; j++) {
+          const float u[2] = {lu0[li][j], lu1[li][j]};
+          v3 w = rt_dir_cone_basis(ax, t, b, cm, u);
+          wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
+        }
+      } else {
+        for (int j = 0; j < RT_PACKET; j++) {
+          const float u[2] = {lu0[li][j], lu1[li][j]};
+          v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
+          wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
+        }
+      }
+    }
+    for (int j = 0; j < RT_PACKET; j++) {
+      const float u[2] = {bu0[j], bu1[j]};
+      v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
+      bx[j] = w.x, by[j] = w.y, bz[j] = w.z;
+    }
+  }
+  for (int j = 0; j < n && n_surf; j++) {
+    if (mode[j] != 2) continue;
+    uint32_t si = s0 + (uint32_t)j;
+    path_st *P = &ps[j];
+    const rt_surface *sf = &sfs[j];
+    v3 p = vp[j], n_ = v3_make(nx[j], ny[j], nz[j]), wo = vwo[j];
+    /* next-event estimation toward every light (depth 0: no clamp) */
+    for (int li = 0; li < nl; li++) {
+      const rt_light *L = &r->lights[li];
+      const float lu[2] = {lu0[li][j], lu1[li][j]};
+      v3 org, wi, Le;
+      float pl, dist;
       uint32_t seed;
-      if (!nee_light(r, li, sel, lu, P->s.pixel_seed ^ si, 0, &sf, p, n_, wo, P->beta, &org, &wi, &dist, &seed,
-                     &sh_c[li][j]))
+      bool ok;
+      if (light_lanes(L)) {
+        wi = v3_make(wx[li][j], wy[li][j], wz[li][j]);
+        ok = light_finish(L, n_, wi, &Le, &pl, &dist);
+      } else {
+        ok = light_sample(r, li, p, n_, lu, &wi, &Le, &pl, &dist);
+      }
+      if (!ok || !nee_from(r, li, 1.0f, P->s.pixel_seed ^ si, 0, sf, p, n_, wo, P->beta, wi, Le, pl, &org, &seed,
+                           &sh_c[li][j]))
         continue;
       lane_set(&sh[li], j, org, wi, dist, seed);
       if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(org, wi, 0, dist, seed, RT_RAY_SHADOW);
       sh_valid[li][j] = -1, n_sh[li]++;
       st->shadow_rays++;
     }
-    /* the BSDF direction, Russian roulette, the bounce ray */
-    mode[j] = 2;
-    if (!vertex_bounce(o, &P->s, si, 0, &sf, p, n_, wo, &P->beta, &P->org, &P->dir, &P->prev_pdf)) continue;
+    /* the BSDF direction (vertex_bounce's), Russian roulette, the bounce ray */
+    v3 wi, wgt;
+    bool ok;
+    if (!sf->pbr) {
+      wi = v3_make(bx[j], by[j], bz[j]);
+      ok = rt_lambert_finish(sf, n_, wo, wi, &wgt, &P->prev_pdf);
+    } else {
+      const float bu[2] = {bu0[j], bu1[j]};
+      ok = rt_bsdf_sample(sf, n_, wo, bu, &wi, &wgt, &P->prev_pdf);
+    }
+    if (!ok) continue;
+    P->beta = v3_mul(P->beta, wgt);
+    P->org = offset_origin(p, n_, wi);
+    P->dir = wi;
+    if (!roulette(o, &P->s, si, 0, &P->beta)) continue;
     P->prev_n = n_, P->prev_p = p;
     mode[j] = 1, P->depth = 1;
     uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 1u);
@@ -1263,6 +1367,9 @@ static bool run_job(rt_renderer *r, const rt_camera *cam_in, rt_film *film, bool
 }
 
 bool rt_renderer_render(rt_renderer *r, const rt_camera *cam, rt_film *film, mr_diags *diags) {
+#if defined(MR_RT_HAVE_V3) && !defined(RT_ISA_V3)
+  if (r->isa == RT_ISA_X86_64_V3) return rt_renderer_render_v3(r, cam, film, diags);
+#endif
   if (!film->rgba || film->width != r->o.width || film->height != r->o.height) {
     mr_error(diags, RT_E_OPTIONS, NULL, "film is %dx%d but the renderer was made for %dx%d", film->width,
              film->height, r->o.width, r->o.height);
@@ -1293,6 +1400,9 @@ bool rt_renderer_render(rt_renderer *r, const rt_camera *cam, rt_film *film, mr_
 }
 
 double rt_renderer_bench_bare(rt_renderer *r, const rt_camera *cam, mr_diags *diags) {
+#if defined(MR_RT_HAVE_V3) && !defined(RT_ISA_V3)
+  if (r->isa == RT_ISA_X86_64_V3) return rt_renderer_bench_bare_v3(r, cam, diags);
+#endif
   r->diags = diags;
   rt_thread_stats sum;
   double secs = 0;

@@ -251,6 +251,7 @@ rt_renderer *rt_renderer_create(const rt_options *opts, const scn_light *lights,
   pthread_mutex_init(&r->diag_lock, NULL);
   long nc = sysconf(_SC_NPROCESSORS_ONLN);
   r->threads = o.threads > 0 ? o.threads : (nc > 0 ? (int)nc : 1);
+  r->isa = rt_isa_choose(diags);
   /* MR_EMBREE_CONFIG: more of Embree's device configuration (e.g. isa=avx2 or isa=sse4.2, to run
    * the code paths of older CPUs on this one; docs/rendering.md) */
   char cfg[320];

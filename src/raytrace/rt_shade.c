@@ -263,14 +263,7 @@ bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u_in[2], v3 *w
     *wi = v3_sub(v3_scale(h, 2.0f * v3_dot(wo, h)), wo);
   } else {
     *wi = rt_dir_cosine(n, u);
-    if (!s->pbr) { /* Lambert: f·cos / pdf = albedo exactly, pdf = cos/π */
-      float ni = v3_dot(n, *wi);
-      if (!(ni > 0) || !(v3_dot(n, wo) > 0)) return false;
-      *pdf = ni * RT_INV_PI;
-      if (!(*pdf > 1e-8f)) return false;
-      *weight = s->albedo;
-      return true;
-    }
+    if (!s->pbr) return rt_lambert_finish(s, n, wo, *wi, weight, pdf);
   }
   v3 f = rt_bsdf_eval(s, n, wo, *wi, pdf);
   if (!(*pdf > 1e-8f)) return false;

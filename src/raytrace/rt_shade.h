@@ -42,5 +42,15 @@ v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf);
 /* Samples a direction: u[0] picks the lobe (PBR: specular with probability 0.25 + 0.6·metal)
  * and, rescaled, drives it together with u[1]. */
 bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u[2], v3 *wi, v3 *weight, float *pdf);
+/* rt_bsdf_sample's end for a Lambert surface (not pbr) whose direction wi = rt_dir_cosine(n, u)
+ * is made: f·cos / pdf = albedo exactly, pdf = cos/π; false for a direction it rejects. */
+static inline bool rt_lambert_finish(const rt_surface *s, v3 n, v3 wo, v3 wi, v3 *weight, float *pdf) {
+  float ni = v3_dot(n, wi);
+  if (!(ni > 0) || !(v3_dot(n, wo) > 0)) return false;
+  *pdf = ni * RT_INV_PI;
+  if (!(*pdf > 1e-8f)) return false;
+  *weight = s->albedo;
+  return true;
+}
 
 #endif

@@ -1,6 +1,8 @@
 /* The first vertex in lockstep (paths_packet: a camera packet's 16 paths shaded together, their
  * shadow and bounce rays traced as Embree packets) gives the bytes of one path at a time
- * (path_run for every path, rt_renderer.lockstep_off): an alpha-tested mob with holes, under the
+ * (path_run for every path, rt_renderer.lockstep_off), and the x86-64-v3 copy of the render
+ * kernels (rt_renderer.isa, src/raytrace/isa/rt_v3.h) the bytes of the baseline copy, where this
+ * CPU has it (else that half is reported as skipped): an alpha-tested mob with holes, under the
  * default studio light with the shadow catcher, with a visible grey ground instead, under a
  * uniform sky with the background visible, with adaptive sampling, with partial packets (spp not
  * a multiple of 16), with more lights than RT_NEE_ALL (no lockstep at surfaces) and with alpha
@@ -30,8 +32,9 @@ static void build(fx_mob *m) {
   m->mats[0].kind = ANIM_MAT_ALPHATEST;
 }
 
-/* Renders the mob with o and the lights, lockstep on or off, into a fresh array (W·H·4). */
-static float *render(fx_mob *m, const rt_options *o, const scn_light *lights, int nl, bool off) {
+/* Renders the mob with o and the lights, lockstep on or off, with the kernels isa, into a fresh
+ * array (W·H·4). */
+static float *render(fx_mob *m, const rt_options *o, const scn_light *lights, int nl, bool off, int isa) {
   mr_diags d;
   mr_diags_init(&d);
   rt_renderer *r = rt_renderer_create(o, lights, nl, &d);
@@ -39,6 +42,7 @@ static float *render(fx_mob *m, const rt_options *o, const scn_light *lights, in
   float *out = NULL;
   if (r) {
     r->lockstep_off = off;
+    r->isa = isa;
     const anim_frame *fr = &m->frame;
     CHECK(rt_renderer_begin_frame(r, &fr, 1, 0, &d));
     rt_camera cam;
@@ -68,24 +72,39 @@ static int count_alpha(const float *img, float lo, float hi, float *max_rgb) {
   return n;
 }
 
-/* Lockstep on and off, byte for byte; returns the image (lockstep on) for the content checks. */
-static float *same(const char *what, fx_mob *m, const rt_options *o, const scn_light *lights, int nl) {
-  float *a = render(m, o, lights, nl, false), *b = render(m, o, lights, nl, true);
-  if (!a || !b) {
-    free(b);
-    return a;
-  }
+static int n_differ(const float *a, const float *b) {
   int diff = 0;
   for (int i = 0; i < W * H * 4; i++) diff += memcmp(&a[i], &b[i], sizeof(float)) != 0;
+  return diff;
+}
+
+static bool have_v3;
+
+/* Lockstep on and off, and the baseline and x86-64-v3 kernels, byte for byte; returns the image
+ * (lockstep on, baseline) for the content checks. */
+static float *same(const char *what, fx_mob *m, const rt_options *o, const scn_light *lights, int nl) {
+  float *a = render(m, o, lights, nl, false, RT_ISA_BASELINE), *b = render(m, o, lights, nl, true, RT_ISA_BASELINE);
+  float *c = have_v3 ? render(m, o, lights, nl, false, RT_ISA_X86_64_V3) : NULL;
+  if (!a || !b || (have_v3 && !c)) {
+    free(b);
+    free(c);
+    return a;
+  }
+  int diff = n_differ(a, b), diff_v3 = c ? n_differ(a, c) : -1;
   float mx;
-  printf("%s: %d of %d values differ; alpha 1: %d px, alpha in (0.02, 0.99]: %d px\n", what, diff, W * H * 4,
-         count_alpha(a, 0.99f, 1.0f, &mx), count_alpha(a, 0.02f, 0.99f, &mx));
+  printf("%s: %d of %d values differ lockstep off, %d with the x86-64-v3 kernels%s; alpha 1: %d px, "
+         "alpha in (0.02, 0.99]: %d px\n", what, diff, W * H * 4, diff_v3 < 0 ? 0 : diff_v3,
+         c ? "" : " (skipped: not on this CPU or build)", count_alpha(a, 0.99f, 1.0f, &mx),
+         count_alpha(a, 0.02f, 0.99f, &mx));
   CHECK_INT(diff, 0);
+  if (c) CHECK_INT(diff_v3, 0);
   free(b);
+  free(c);
   return a;
 }
 
 int main(void) {
+  have_v3 = rt_isa_available(RT_ISA_X86_64_V3);
   fx_mob *m = calloc(1, sizeof *m);
   build(m);
   rt_options o;

@@ -1,0 +1,3 @@
+/* rt_camera.c compiled for x86-64-v3 (rt_v3.h). */
+#include "rt_v3.h"
+#include "../rt_camera.c"
