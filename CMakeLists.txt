@@ -114,9 +114,11 @@ mr_add_module(mr_raytrace ${CMAKE_SOURCE_DIR}/src/raytrace mr_frame mr_img embre
 # The render kernels a second time for x86-64-v3 (AVX2, FMA, BMI2), chosen at run time by the CPU
 # (src/raytrace/isa/rt_v3.h, rt_isa.c): 5–8 % faster, the same bytes. No contraction of a
 # multiply and an add into an FMA in either copy (gcc's ISO C default; clang's is to fuse).
-# -fno-math-errno: sqrtf is one instruction, not a branch to libm for errno (same results),
-# which lets paths_packet's loops over a packet's lanes vectorize.
-target_compile_options(mr_raytrace PRIVATE -ffp-contract=off -fno-math-errno)
+# -fno-math-errno (sqrtf is one instruction, not a branch to libm for errno) and
+# -fno-trapping-math (floating-point exceptions are never read: a select may compute both of its
+# sides) change no value; they let the loops over a packet's lanes (paths_packet,
+# rt_camera_rays) vectorize.
+target_compile_options(mr_raytrace PRIVATE -ffp-contract=off -fno-math-errno -fno-trapping-math)
 option(MR_RT_V3 "Also build the render kernels for x86-64-v3, chosen at run time" ON)
 include(CheckCCompilerFlag)
 if(MR_RT_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")

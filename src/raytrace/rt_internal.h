@@ -306,6 +306,9 @@ void rt_quad_uv(const rt_quad *q, float bu, float bv, float uv[2]);
 /* rt_render.c */
 /* rt_camera.c: a camera ray through film position (sx, sy) in pixels. */
 void rt_camera_ray(const rt_camera *c, int w, int h, float sx, float sy, v3 *o, v3 *d);
+/* The rays of n film points (sx[j], sy[j]) at once, as arrays (the same values as rt_camera_ray). */
+void rt_camera_rays(const rt_camera *c, int w, int h, int n, const float *sx, const float *sy, float *ox, float *oy,
+                    float *oz, float *dx, float *dy, float *dz);
 v3 rt_rot_y(v3 d, float deg);
 
 /* Benchmark support (rt_renderer_record_rays): every ray a render casts, as it was cast. */

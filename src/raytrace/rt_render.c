@@ -501,13 +501,20 @@ typedef struct cam_sample {
   v3 org, dir;
 } cam_sample;
 
-static void camera_sample(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t si, cam_sample *cs) {
+/* Its sampler begun and its film point (tent-filtered about the pixel centre). */
+static void camera_point(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t si, cam_sample *cs, float *sx,
+                         float *sy) {
   const rt_options *o = &J->r->o;
   rt_sampler_begin(&cs->s, pd, si);
   float u2[2];
   rt_sampler_2d(&cs->s, u2);
-  float sx = px + 0.5f + tent(u2[0], o->filter_radius), sy = py + 0.5f + tent(u2[1], o->filter_radius);
-  rt_camera_ray(J->cam, o->width, o->height, sx, sy, &cs->org, &cs->dir);
+  *sx = px + 0.5f + tent(u2[0], o->filter_radius), *sy = py + 0.5f + tent(u2[1], o->filter_radius);
+}
+
+static void camera_sample(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t si, cam_sample *cs) {
+  float sx, sy;
+  camera_point(J, pd, px, py, si, cs, &sx, &sy);
+  rt_camera_ray(J->cam, J->r->o.width, J->r->o.height, sx, sy, &cs->org, &cs->dir);
 }
 
 /* The camera rays of up to RT_PACKET samples of one pixel, traced as one Embree packet: they
@@ -526,6 +533,11 @@ static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *p
   }
   _Alignas(64) int valid[RT_PACKET];
   struct RTCRayHit16 rh;
+  float sx[RT_PACKET], sy[RT_PACKET];
+  for (int j = 0; j < n; j++) camera_point(J, pd, px, py, s0 + (uint32_t)j, &cs[j], &sx[j], &sy[j]);
+  /* the rays of all lanes in one loop (rt_camera_rays: vectorized), straight into the packet */
+  rt_camera_rays(J->cam, r->o.width, r->o.height, n, sx, sy, rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, rh.ray.dir_x,
+                 rh.ray.dir_y, rh.ray.dir_z);
   for (int j = 0; j < RT_PACKET; j++) {
     valid[j] = 0;
     if (j >= n) { /* an inactive lane still holds a well-formed ray: on AVX2 and SSE4.2 Embree splits
@@ -537,10 +549,9 @@ static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *p
       continue;
     }
     uint32_t si = s0 + (uint32_t)j;
-    camera_sample(J, pd, px, py, si, &cs[j]);
     valid[j] = -1;
-    rh.ray.org_x[j] = cs[j].org.x, rh.ray.org_y[j] = cs[j].org.y, rh.ray.org_z[j] = cs[j].org.z;
-    rh.ray.dir_x[j] = cs[j].dir.x, rh.ray.dir_y[j] = cs[j].dir.y, rh.ray.dir_z[j] = cs[j].dir.z;
+    cs[j].org = v3_make(rh.ray.org_x[j], rh.ray.org_y[j], rh.ray.org_z[j]);
+    cs[j].dir = v3_make(rh.ray.dir_x[j], rh.ray.dir_y[j], rh.ray.dir_z[j]);
     rh.ray.tnear[j] = 0, rh.ray.tfar[j] = INFINITY, rh.ray.time[j] = 0, rh.ray.mask[j] = 0xFFFFFFFFu;
     rh.ray.id[j] = rt_hash_combine(cs[j].s.pixel_seed ^ si, 0u), rh.ray.flags[j] = 0;
     rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;

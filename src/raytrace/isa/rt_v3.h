@@ -43,6 +43,7 @@
 #define rt_rot_y rt_rot_y_v3
 /* rt_camera.c */
 #define rt_camera_ray rt_camera_ray_v3
+#define rt_camera_rays rt_camera_rays_v3
 /* rt_sampler.c */
 #define rt_dim_seeds rt_dim_seeds_v3
 #define rt_sampler_1d rt_sampler_1d_v3
