@@ -115,32 +115,47 @@ typedef struct rt_sampler {
 void rt_sampler_start(rt_sampler *s, uint32_t seed, int frame, int px, int py, uint32_t index);
 /* The same sequence as rt_sampler_start, through a pixel's cache (rt_sampler_pixel once per pixel). */
 void rt_sampler_pixel(rt_pixel_dims *p, uint32_t seed, int frame, int px, int py);
-void rt_sampler_begin(rt_sampler *s, rt_pixel_dims *p, uint32_t index);
+static inline void rt_sampler_begin(rt_sampler *s, rt_pixel_dims *p, uint32_t index) {
+  s->pixel_seed = p->pixel_seed;
+  s->index = index;
+  s->rev_index = rt_reverse_bits(index);
+  s->dim = 0;
+  s->cache = p;
+}
 /* The three scramble seeds of dimension pair `dim` (index shuffle, x, y). */
 void rt_dim_seeds(uint32_t pixel_seed, uint32_t dim, uint32_t out[3]);
-/* The next 2D point of the sample: Owen-scrambled Sobol dimensions (0, 1) of the sample's
- * index shuffled per dimension pair, so pairs are decorrelated (Burley 2020). */
-static inline void rt_sampler_2d(rt_sampler *s, float out[2]) {
-  uint32_t d = s->dim++, local[3];
+/* The 2D points at dimension pair d of n samples of one pixel (pixel_seed, its seed cache c or
+ * NULL), given their bit-reversed indices rev[0..n): Owen-scrambled Sobol dimensions (0, 1) of
+ * each sample's index shuffled per dimension pair, so pairs are decorrelated (Burley 2020).
+ * rt_sampler_2d is n = 1; a packet's samples, all at one dimension, take one loop (vectorized). */
+static inline __attribute__((always_inline)) void rt_sampler_2d_at(rt_pixel_dims *c, uint32_t pixel_seed, uint32_t d,
+                                                                   int n, const uint32_t *rev, float *u0, float *u1) {
+  uint32_t local[3];
   const uint32_t *sd = local;
-  rt_pixel_dims *c = s->cache;
   if (c && d < RT_DIM_CACHE) {
     if (d >= c->n) { /* dimensions are reached in order: d == c->n here */
-      rt_dim_seeds(s->pixel_seed, d, c->seeds[d]);
+      rt_dim_seeds(pixel_seed, d, c->seeds[d]);
       c->n = d + 1;
     }
     sd = c->seeds[d];
   } else {
-    rt_dim_seeds(s->pixel_seed, d, local);
+    rt_dim_seeds(pixel_seed, d, local);
   }
-  /* shuffled index i = NUS(index); x = NUS(rev(i)) = rev(LK(i)); y = NUS(sobol1(i)) =
-   * rev(LK(rev(sobol1(i)))) — same values as the textbook form, fewer reversals */
-  uint32_t i = rt_reverse_bits(rt_laine_karras(s->rev_index, sd[0]));
-  uint32_t x = rt_reverse_bits(rt_laine_karras(i, sd[1]));
-  uint32_t y = rt_reverse_bits(rt_laine_karras(rt_sobol_dim1_rev(i), sd[2]));
-  /* 24 bits so the float is exactly representable and < 1 */
-  out[0] = (float)(x >> 8) * (1.0f / 16777216.0f);
-  out[1] = (float)(y >> 8) * (1.0f / 16777216.0f);
+  uint32_t s0 = sd[0], s1 = sd[1], s2 = sd[2];
+  for (int j = 0; j < n; j++) {
+    /* shuffled index i = NUS(index); x = NUS(rev(i)) = rev(LK(i)); y = NUS(sobol1(i)) =
+     * rev(LK(rev(sobol1(i)))) — same values as the textbook form, fewer reversals */
+    uint32_t i = rt_reverse_bits(rt_laine_karras(rev[j], s0));
+    uint32_t x = rt_reverse_bits(rt_laine_karras(i, s1));
+    uint32_t y = rt_reverse_bits(rt_laine_karras(rt_sobol_dim1_rev(i), s2));
+    /* 24 bits so the float is exactly representable and < 1 */
+    u0[j] = (float)(x >> 8) * (1.0f / 16777216.0f);
+    u1[j] = (float)(y >> 8) * (1.0f / 16777216.0f);
+  }
+}
+/* The next 2D point of the sample. */
+static inline void rt_sampler_2d(rt_sampler *s, float out[2]) {
+  rt_sampler_2d_at(s->cache, s->pixel_seed, s->dim++, 1, &s->rev_index, &out[0], &out[1]);
 }
 float rt_sampler_1d(rt_sampler *s);
 

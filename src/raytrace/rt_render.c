@@ -2,6 +2,7 @@
  * estimation and MIS (power heuristic), Russian roulette, firefly clamp and non-finite
  * rejection; the noise-free `game` look and AOV pass; tiles over pthreads, every pixel
  * computed from its own sample sequence so any thread count gives the same bytes. */
+#include <assert.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -533,8 +534,17 @@ static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *p
   }
   _Alignas(64) int valid[RT_PACKET];
   struct RTCRayHit16 rh;
-  float sx[RT_PACKET], sy[RT_PACKET];
-  for (int j = 0; j < n; j++) camera_point(J, pd, px, py, s0 + (uint32_t)j, &cs[j], &sx[j], &sy[j]);
+  /* camera_point of every lane: the film samples (dimension 0) and tent offsets in one loop each */
+  float sx[RT_PACKET], sy[RT_PACKET], u0[RT_PACKET], u1[RT_PACKET];
+  uint32_t rev[RT_PACKET];
+  for (int j = 0; j < n; j++) {
+    rt_sampler_begin(&cs[j].s, pd, s0 + (uint32_t)j);
+    rev[j] = cs[j].s.rev_index;
+    cs[j].s.dim = 1;
+  }
+  rt_sampler_2d_at(pd, pd->pixel_seed, 0, n, rev, u0, u1);
+  float rad = r->o.filter_radius, cx = px + 0.5f, cy = py + 0.5f;
+  for (int j = 0; j < n; j++) sx[j] = cx + tent(u0[j], rad), sy[j] = cy + tent(u1[j], rad);
   /* the rays of all lanes in one loop (rt_camera_rays: vectorized), straight into the packet */
   rt_camera_rays(J->cam, r->o.width, r->o.height, n, sx, sy, rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, rh.ray.dir_x,
                  rh.ray.dir_y, rh.ray.dir_z);
@@ -869,7 +879,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   struct RTCRayHit16 bh;
   bool lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->max_depth >= 1 && !r->lockstep_off;
   bool catch_lockstep = nl >= 1 && nl <= RT_NEE_ALL && o->shadow_catcher && J->catch_fast && !r->lockstep_off;
-  int n_sh[2 * RT_NEE_ALL] = {0}, n_b = 0, n_slots = RT_NEE_ALL, n_surf = 0;
+  int n_sh[2 * RT_NEE_ALL] = {0}, n_b = 0, n_slots = RT_NEE_ALL, n_surf = 0, j_surf = 0;
   /* the surface lanes' vertex, structure of arrays for the loops over lanes */
   rt_surface sfs[RT_PACKET];
   v3 vp[RT_PACKET], vwo[RT_PACKET];
@@ -918,19 +928,26 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     vwo[j] = v3_scale(P->dir, -1.0f);
     if (v3_dot(n_, vwo[j]) < 0) n_ = v3_scale(n_, -1.0f);
     nx[j] = n_.x, ny[j] = n_.y, nz[j] = n_.z;
-    /* the sample points of every light (path_run's "every" case), then the BSDF's, in path_run's order */
-    for (int li = 0; li < nl; li++) {
-      float lu[2];
-      rt_sampler_2d(&P->s, lu);
-      if (lu[0] > 0.99999994f) lu[0] = 0.99999994f;
-      lu0[li][j] = lu[0], lu1[li][j] = lu[1];
-    }
-    float bu[2];
-    rt_sampler_2d(&P->s, bu);
-    bu0[j] = bu[0], bu1[j] = bu[1];
-    mode[j] = 2, n_surf++;
+    mode[j] = 2, n_surf++, j_surf = j;
   }
   if (n_surf) {
+    /* the sample points of every light (path_run's "every" case), then the BSDF's, in path_run's
+     * order: every surface path is at the same dimension of this pixel (past its film point), so
+     * each dimension is drawn for all lanes at once */
+    const rt_sampler *S = &ps[j_surf].s;
+    uint32_t rev[RT_PACKET], d0 = S->dim;
+    for (int j = 0; j < RT_PACKET; j++) rev[j] = j < n ? cs[j].s.rev_index : 0;
+    for (int k = 0; k <= nl; k++)
+      rt_sampler_2d_at(S->cache, S->pixel_seed, d0 + (uint32_t)k, RT_PACKET, rev, k < nl ? lu0[k] : bu0,
+                       k < nl ? lu1[k] : bu1);
+    for (int li = 0; li < nl; li++)
+      for (int j = 0; j < RT_PACKET; j++)
+        if (lu0[li][j] > 0.99999994f) lu0[li][j] = 0.99999994f;
+    for (int j = 0; j < n; j++)
+      if (mode[j] == 2) {
+        assert(ps[j].s.dim == d0);
+        ps[j].s.dim = d0 + (uint32_t)nl + 1;
+      }
     /* the directions toward the sky and suns, and the Lambert bounce directions, for all lanes in
      * one loop each (the compiler vectorizes them; idle lanes compute a harmless direction) */
     for (int li = 0; li < nl; li++) { /* light_dir's two cases, each its own loop */

@@ -24,14 +24,6 @@ void rt_sampler_pixel(rt_pixel_dims *p, uint32_t seed, int frame, int px, int py
   p->n = 0;
 }
 
-void rt_sampler_begin(rt_sampler *s, rt_pixel_dims *p, uint32_t index) {
-  s->pixel_seed = p->pixel_seed;
-  s->index = index;
-  s->rev_index = rt_reverse_bits(index);
-  s->dim = 0;
-  s->cache = p;
-}
-
 void rt_dim_seeds(uint32_t pixel_seed, uint32_t dim, uint32_t out[3]) {
   uint32_t seed = rt_hash_combine(pixel_seed, dim);
   out[0] = rt_hash_combine(seed, 0x1u);

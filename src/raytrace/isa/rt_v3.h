@@ -47,7 +47,6 @@
 /* rt_sampler.c */
 #define rt_dim_seeds rt_dim_seeds_v3
 #define rt_sampler_1d rt_sampler_1d_v3
-#define rt_sampler_begin rt_sampler_begin_v3
 #define rt_sampler_pixel rt_sampler_pixel_v3
 #define rt_sampler_start rt_sampler_start_v3
 #define rt_sobol1_rev_table rt_sobol1_rev_table_v3
