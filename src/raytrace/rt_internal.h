@@ -295,6 +295,13 @@ bool rt_renderer_render_v3(rt_renderer *r, const rt_camera *cam, rt_film *film, 
 double rt_renderer_bench_bare_v3(rt_renderer *r, const rt_camera *cam, mr_diags *diags);
 #endif
 
+/* rt_shade.c: Embree's filter function of the entities' alpha-tested, blended and one-sided quads
+ * (every ray kind); rt_scene.c sets the one of the renderer's kernels. */
+void rt_quad_filter(const struct RTCFilterFunctionNArguments *args);
+#if defined(MR_RT_HAVE_V3) && !defined(RT_ISA_V3)
+void rt_quad_filter_v3(const struct RTCFilterFunctionNArguments *args);
+#endif
+
 /* rt_scene.c */
 void rt_embree_error(void *user, enum RTCError code, const char *str);
 /* rt_mesh.c: fills slot quads/verts from an entity's posed quads; false on out-of-memory. */

@@ -1074,6 +1074,11 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     }
     hit_resolve(r, bh.hit.geomID[j], bh.hit.instID[0][j], bh.hit.primID[j], bh.ray.tfar[j], bh.hit.u[j], bh.hit.v[j],
                 &bhits[j]);
+    if (bhits[j].what == 0) { /* the bounce ray escaped (most do): path_run's miss past the camera ray */
+      P->L = v3_add(P->L, clamp_c(v3_mul(P->beta, escaped(r, P->dir, P->prev_p, P->prev_n, P->prev_pdf)), o->clamp));
+      path_finish(st, P->L, P->cov, accs[j]);
+      continue;
+    }
     path_run(J, st, P, si, &bhits[j], accs[j]);
   }
 }

@@ -52,56 +52,6 @@ static double now_s(void) {
   return (double)t.tv_sec + t.tv_nsec * 1e-9;
 }
 
-/* SOA accessors (Embree's RTCHitN_* helpers exist only in C++): RTCHitN is Ng_x, Ng_y, Ng_z,
- * u, v, primID, geomID, each N wide; RTCRayN is org_x..z, tnear, dir_x..z, … */
-static float hitn_f(const struct RTCHitN *h, unsigned N, unsigned i, unsigned field) {
-  return ((const float *)h)[field * N + i];
-}
-static unsigned hitn_prim(const struct RTCHitN *h, unsigned N, unsigned i) { return ((const unsigned *)h)[5 * N + i]; }
-static float rayn_f(const struct RTCRayN *r, unsigned N, unsigned i, unsigned field) {
-  return ((const float *)r)[field * N + i];
-}
-
-/* ---- the filter: alpha test, stochastic blend, one-sided planes (all ray kinds) ---- */
-static void quad_filter(const struct RTCFilterFunctionNArguments *args) {
-  const rt_slot *s = args->geometryUserPtr;
-  const rt_ctx *c = (const rt_ctx *)args->context;
-  for (unsigned i = 0; i < args->N; i++) {
-    if (!args->valid[i]) continue;
-    unsigned prim = hitn_prim(args->hit, args->N, i);
-    int qi = s->n_plain + (int)prim;
-    if (qi >= s->n_quads) continue;
-    const rt_quad *q = &s->quads[qi];
-    if (q->flags & (RT_QF_CULL | RT_QF_CULL_FRONT)) {
-      float d = rayn_f(args->ray, args->N, i, 4) * q->n[0] + rayn_f(args->ray, args->N, i, 5) * q->n[1] +
-                rayn_f(args->ray, args->N, i, 6) * q->n[2];
-      /* an inverted hull (cull front: an outline) is a screen effect of camera rays: seen from
-       * inside by shadow and bounce rays it would shut the body it surrounds in the dark */
-      bool hull = (q->flags & RT_QF_CULL_FRONT) && (c->kind == RT_RAY_SHADOW || c->kind == RT_RAY_BOUNCE);
-      if (hull || (d > 0 && (q->flags & RT_QF_CULL)) || (d < 0 && (q->flags & RT_QF_CULL_FRONT))) {
-        args->valid[i] = 0;
-        continue;
-      }
-    }
-    int k = q->kind;
-    if (k == ANIM_MAT_OPAQUE || k == ANIM_MAT_OPAQUE_NOCULL || k == ANIM_MAT_EMISSIVE || k == ANIM_MAT_CHANGE_COLOR)
-      continue;
-    float a = rt_quad_alpha(s, q, hitn_f(args->hit, args->N, i, 3), hitn_f(args->hit, args->N, i, 4));
-    bool keep;
-    if (k == ANIM_MAT_EMISSIVE_ALPHA) keep = a >= 0.5f / 255.0f;
-    else if (k == ANIM_MAT_ALPHABLEND || k == ANIM_MAT_ADDITIVE) {
-      if (c->kind == RT_RAY_GAME) keep = a >= 0.5f / 255.0f; /* composited in order by the caller */
-      else if (k == ANIM_MAT_ADDITIVE && c->kind == RT_RAY_SHADOW) keep = false;
-      else {
-        uint32_t seed = ((const unsigned *)args->ray)[10 * args->N + i]; /* RTCRayN id: the ray's seed */
-        uint32_t h = rt_hash(rt_hash_combine(rt_hash_combine(seed, (uint32_t)s->index), (uint32_t)qi));
-        keep = (float)(h >> 8) * (1.0f / 16777216.0f) < a;
-      }
-    } else keep = a >= 0.5f;
-    if (!keep) args->valid[i] = 0;
-  }
-}
-
 /* Records what a top-scene geometry id stands for (slot·4 + 0 instance, 1 plain, 2 filtered). */
 static bool top_map_set(rt_renderer *r, unsigned id, int v) {
   if ((int)id >= r->top_map_n) {
@@ -131,9 +81,13 @@ static bool slot_init(rt_renderer *r, rt_slot *s, int index) {
     s->geom[k] = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_QUAD);
     rtcSetGeometryBuildQuality(s->geom[k], s->scene ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
     rtcSetGeometryUserData(s->geom[k], s);
-    if (k == 1) {
-      rtcSetGeometryIntersectFilterFunction(s->geom[k], quad_filter);
-      rtcSetGeometryOccludedFilterFunction(s->geom[k], quad_filter);
+    if (k == 1) { /* the filter of the renderer's kernels (rt_isa.h) */
+      RTCFilterFunctionN filter = rt_quad_filter;
+#ifdef MR_RT_HAVE_V3
+      if (r->isa == RT_ISA_X86_64_V3) filter = rt_quad_filter_v3;
+#endif
+      rtcSetGeometryIntersectFilterFunction(s->geom[k], filter);
+      rtcSetGeometryOccludedFilterFunction(s->geom[k], filter);
     }
     rtcDisableGeometry(s->geom[k]);
     s->geom_id[k] = rtcAttachGeometry(flat ? r->top : s->scene, s->geom[k]);

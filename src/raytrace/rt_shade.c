@@ -119,7 +119,8 @@ void rt_surface_eval(const rt_slot *s, const rt_quad *q, float bu, float bv, rt_
   }
   out->n = v3_from(q->n);
   out->bone = q->bone;
-  out->glint = rt_glint_light(rgb, surface_glint(s, q, uv));
+  v3 g = surface_glint(s, q, uv);
+  if (g.x > 0 || g.y > 0 || g.z > 0) out->glint = rt_glint_light(rgb, g); /* else 0 (memset), as it returns */
   out->emission = v3_add(out->emission, out->glint); /* additive light: the path look; the game look adds glint */
   /* PBR texture set (§9): R metal, G emissive, B roughness */
   if (t0 && t0->pbr) {
@@ -269,4 +270,54 @@ bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u_in[2], v3 *w
   if (!(*pdf > 1e-8f)) return false;
   *weight = v3_scale(f, 1.0f / *pdf);
   return true;
+}
+
+/* SOA accessors (Embree's RTCHitN_* helpers exist only in C++): RTCHitN is Ng_x, Ng_y, Ng_z,
+ * u, v, primID, geomID, each N wide; RTCRayN is org_x..z, tnear, dir_x..z, … */
+static float hitn_f(const struct RTCHitN *h, unsigned N, unsigned i, unsigned field) {
+  return ((const float *)h)[field * N + i];
+}
+static unsigned hitn_prim(const struct RTCHitN *h, unsigned N, unsigned i) { return ((const unsigned *)h)[5 * N + i]; }
+static float rayn_f(const struct RTCRayN *r, unsigned N, unsigned i, unsigned field) {
+  return ((const float *)r)[field * N + i];
+}
+
+/* ---- the filter: alpha test, stochastic blend, one-sided planes (all ray kinds) ---- */
+void rt_quad_filter(const struct RTCFilterFunctionNArguments *args) {
+  const rt_slot *s = args->geometryUserPtr;
+  const rt_ctx *c = (const rt_ctx *)args->context;
+  for (unsigned i = 0; i < args->N; i++) {
+    if (!args->valid[i]) continue;
+    unsigned prim = hitn_prim(args->hit, args->N, i);
+    int qi = s->n_plain + (int)prim;
+    if (qi >= s->n_quads) continue;
+    const rt_quad *q = &s->quads[qi];
+    if (q->flags & (RT_QF_CULL | RT_QF_CULL_FRONT)) {
+      float d = rayn_f(args->ray, args->N, i, 4) * q->n[0] + rayn_f(args->ray, args->N, i, 5) * q->n[1] +
+                rayn_f(args->ray, args->N, i, 6) * q->n[2];
+      /* an inverted hull (cull front: an outline) is a screen effect of camera rays: seen from
+       * inside by shadow and bounce rays it would shut the body it surrounds in the dark */
+      bool hull = (q->flags & RT_QF_CULL_FRONT) && (c->kind == RT_RAY_SHADOW || c->kind == RT_RAY_BOUNCE);
+      if (hull || (d > 0 && (q->flags & RT_QF_CULL)) || (d < 0 && (q->flags & RT_QF_CULL_FRONT))) {
+        args->valid[i] = 0;
+        continue;
+      }
+    }
+    int k = q->kind;
+    if (k == ANIM_MAT_OPAQUE || k == ANIM_MAT_OPAQUE_NOCULL || k == ANIM_MAT_EMISSIVE || k == ANIM_MAT_CHANGE_COLOR)
+      continue;
+    float a = rt_quad_alpha(s, q, hitn_f(args->hit, args->N, i, 3), hitn_f(args->hit, args->N, i, 4));
+    bool keep;
+    if (k == ANIM_MAT_EMISSIVE_ALPHA) keep = a >= 0.5f / 255.0f;
+    else if (k == ANIM_MAT_ALPHABLEND || k == ANIM_MAT_ADDITIVE) {
+      if (c->kind == RT_RAY_GAME) keep = a >= 0.5f / 255.0f; /* composited in order by the caller */
+      else if (k == ANIM_MAT_ADDITIVE && c->kind == RT_RAY_SHADOW) keep = false;
+      else {
+        uint32_t seed = ((const unsigned *)args->ray)[10 * args->N + i]; /* RTCRayN id: the ray's seed */
+        uint32_t h = rt_hash(rt_hash_combine(rt_hash_combine(seed, (uint32_t)s->index), (uint32_t)qi));
+        keep = (float)(h >> 8) * (1.0f / 16777216.0f) < a;
+      }
+    } else keep = a >= 0.5f;
+    if (!keep) args->valid[i] = 0;
+  }
 }

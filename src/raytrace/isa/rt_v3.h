@@ -29,6 +29,7 @@
 #define rt_glint_item rt_glint_item_v3
 #define rt_glint_light rt_glint_light_v3
 #define rt_quad_alpha rt_quad_alpha_v3
+#define rt_quad_filter rt_quad_filter_v3
 #define rt_quad_uv rt_quad_uv_v3
 #define rt_surface_eval rt_surface_eval_v3
 #define rt_texel rt_texel_v3
