@@ -439,29 +439,42 @@ static bool sun_misses_casters(const rt_job *J, const rt_light *l, v3 p) {
  * w (cos / pdf, a sun's radiance included; an environment's radiance is read only where the ray
  * turns out blocked: catcher_env_weight); false when the sample cannot be blocked (a sun whose
  * cone misses the casters) or lies below the horizon. */
+static inline bool catcher_inside(const rt_job *J, v3 p) { /* p inside the casters' bounding sphere */
+  v3 dc = v3_sub(J->catch_c, p);
+  return v3_dot(dc, dc) <= J->catch_r * J->catch_r;
+}
+/* An environment's sample from a point outside the sphere: uniform in the sphere's cone. */
+static inline __attribute__((always_inline)) void catcher_env_cone(const rt_job *J, v3 p, const float u[2], v3 *wi,
+                                                                   float *w) {
+  v3 dc = v3_sub(J->catch_c, p);
+  float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r;
+  float d = sqrtf(d2), cos_a = sqrtf(rt_maxf(0.0f, 1.0f - rr / d2));
+  *wi = rt_dir_cone(v3_scale(dc, 1.0f / d), cos_a, u);
+  *w = wi->y * 2.0f * RT_PI * (1.0f - cos_a); /* cos / pdf */
+}
+/* A sun's sample weight along wi (in its cone): radiance · cos / pdf. */
+static inline float catcher_sun_w(const rt_light *l, v3 wi) {
+  v3 Le;
+  float pl, dist;
+  light_finish(l, v3_make(0, 1, 0), wi, &Le, &pl, &dist);
+  return lum3(Le) * wi.y / pl;
+}
+static inline bool catcher_ok(v3 wi, float w) { return wi.y > 0 && w > 0 && isfinite(w); } /* below the horizon: not in E_u */
+
 static bool catcher_dir(const rt_job *J, int li, const float u[2], v3 p, v3 *wi, float *w) {
   const rt_renderer *r = J->r;
   const rt_light *l = &r->lights[li];
-  const v3 up = v3_make(0, 1, 0);
   if (l->kind == SCN_LIGHT_SUN) {
     if (sun_misses_casters(J, l, p)) return false; /* no ray of its cone can be blocked: exactly 0 */
-    v3 Le;
-    float pl, dist;
-    light_sample(r, li, p, up, u, wi, &Le, &pl, &dist);
-    *w = lum3(Le) * wi->y / pl;
+    *wi = light_dir(l, v3_make(0, 1, 0), u);
+    *w = catcher_sun_w(l, *wi);
+  } else if (catcher_inside(J, p)) { /* inside the sphere: cosine-weighted hemisphere */
+    *wi = rt_dir_cosine(v3_make(0, 1, 0), u);
+    *w = RT_PI; /* cos / pdf */
   } else {
-    v3 dc = v3_sub(J->catch_c, p);
-    float d2 = v3_dot(dc, dc), rr = J->catch_r * J->catch_r;
-    if (d2 <= rr) { /* inside the sphere: cosine-weighted hemisphere */
-      *wi = rt_dir_cosine(up, u);
-      *w = RT_PI; /* cos / pdf */
-    } else { /* uniform in the sphere's cone */
-      float d = sqrtf(d2), cos_a = sqrtf(rt_maxf(0.0f, 1.0f - rr / d2));
-      *wi = rt_dir_cone(v3_scale(dc, 1.0f / d), cos_a, u);
-      *w = wi->y * 2.0f * RT_PI * (1.0f - cos_a); /* cos / pdf */
-    }
+    catcher_env_cone(J, p, u, wi, w);
   }
-  return wi->y > 0 && *w > 0 && isfinite(*w); /* below the horizon: not in E_u */
+  return catcher_ok(*wi, *w);
 }
 
 /* The catcher's samples per light: environments twice. */
@@ -502,22 +515,6 @@ typedef struct cam_sample {
   v3 org, dir;
 } cam_sample;
 
-/* Its sampler begun and its film point (tent-filtered about the pixel centre). */
-static void camera_point(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t si, cam_sample *cs, float *sx,
-                         float *sy) {
-  const rt_options *o = &J->r->o;
-  rt_sampler_begin(&cs->s, pd, si);
-  float u2[2];
-  rt_sampler_2d(&cs->s, u2);
-  *sx = px + 0.5f + tent(u2[0], o->filter_radius), *sy = py + 0.5f + tent(u2[1], o->filter_radius);
-}
-
-static void camera_sample(const rt_job *J, rt_pixel_dims *pd, int px, int py, uint32_t si, cam_sample *cs) {
-  float sx, sy;
-  camera_point(J, pd, px, py, si, cs, &sx, &sy);
-  rt_camera_ray(J->cam, J->r->o.width, J->r->o.height, sx, sy, &cs->org, &cs->dir);
-}
-
 /* The camera rays of up to RT_PACKET samples of one pixel, traced as one Embree packet: they
  * start at one eye and pass through one pixel's filter footprint, so the packet traverses
  * the BVH almost as cheaply as one ray. */
@@ -525,16 +522,10 @@ static void camera_sample(const rt_job *J, rt_pixel_dims *pd, int px, int py, ui
 static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *pd, int px, int py, uint32_t s0,
                           int n, cam_sample *cs, rt_hit *hits) {
   const rt_renderer *r = J->r;
-  if (J->ground_px && px_outside(J, px, py)) { /* only the ground or the background: no packet */
-    for (int j = 0; j < n; j++) {
-      camera_sample(J, pd, px, py, s0 + (uint32_t)j, &cs[j]);
-      ground_hit(r, cs[j].org, cs[j].dir, &hits[j]);
-    }
-    return;
-  }
   _Alignas(64) int valid[RT_PACKET];
   struct RTCRayHit16 rh;
-  /* camera_point of every lane: the film samples (dimension 0) and tent offsets in one loop each */
+  /* camera_sample of every lane: the film samples (dimension 0) and tent offsets in one loop each,
+   * the rays in one (rt_camera_rays: vectorized), straight into the packet */
   float sx[RT_PACKET], sy[RT_PACKET], u0[RT_PACKET], u1[RT_PACKET];
   uint32_t rev[RT_PACKET];
   for (int j = 0; j < n; j++) {
@@ -545,9 +536,16 @@ static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *p
   rt_sampler_2d_at(pd, pd->pixel_seed, 0, n, rev, u0, u1);
   float rad = r->o.filter_radius, cx = px + 0.5f, cy = py + 0.5f;
   for (int j = 0; j < n; j++) sx[j] = cx + tent(u0[j], rad), sy[j] = cy + tent(u1[j], rad);
-  /* the rays of all lanes in one loop (rt_camera_rays: vectorized), straight into the packet */
   rt_camera_rays(J->cam, r->o.width, r->o.height, n, sx, sy, rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, rh.ray.dir_x,
                  rh.ray.dir_y, rh.ray.dir_z);
+  if (J->ground_px && px_outside(J, px, py)) { /* only the ground or the background: no packet */
+    for (int j = 0; j < n; j++) {
+      cs[j].org = v3_make(rh.ray.org_x[j], rh.ray.org_y[j], rh.ray.org_z[j]);
+      cs[j].dir = v3_make(rh.ray.dir_x[j], rh.ray.dir_y[j], rh.ray.dir_z[j]);
+      ground_hit(r, cs[j].org, cs[j].dir, &hits[j]);
+    }
+    return;
+  }
   for (int j = 0; j < RT_PACKET; j++) {
     valid[j] = 0;
     if (j >= n) { /* an inactive lane still holds a well-formed ray: on AVX2 and SSE4.2 Embree splits
@@ -887,32 +885,23 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   float lu0[RT_NEE_ALL][RT_PACKET], lu1[RT_NEE_ALL][RT_PACKET];
   float wx[RT_NEE_ALL][RT_PACKET], wy[RT_NEE_ALL][RT_PACKET], wz[RT_NEE_ALL][RT_PACKET];
   float bx[RT_PACKET], by[RT_PACKET], bz[RT_PACKET];
+  float cpx[RT_PACKET], cpy[RT_PACKET], cpz[RT_PACKET]; /* the catcher lanes' ground points */
+  int n_catch = 0, j_catch = 0;
+  uint32_t rev[RT_PACKET]; /* every lane's bit-reversed sample index, for rt_sampler_2d_at */
+  for (int j = 0; j < RT_PACKET; j++) rev[j] = j < n ? cs[j].s.rev_index : 0;
   for (int j = 0; j < RT_PACKET; j++) {
     mode[j] = 0, b_valid[j] = 0;
     nx[j] = 0, ny[j] = 1, nz[j] = 0, bu0[j] = bu1[j] = 0;
+    cpx[j] = J->catch_c.x, cpy[j] = J->catch_c.y - 2.0f * J->catch_r - 1.0f, cpz[j] = J->catch_c.z; /* idle: outside */
     for (int li = 0; li < RT_NEE_ALL; li++) lu0[li][j] = lu1[li][j] = 0;
     for (int q = 0; q < 2 * RT_NEE_ALL; q++) sh_valid[q][j] = 0;
     const rt_hit *h = &hits[j];
-    if (j < n && h->what == 2 && catch_lockstep) { /* the shadow catcher's samples (catcher_blocked) */
-      uint32_t si = s0 + (uint32_t)j;
+    if (j < n && h->what == 2 && catch_lockstep) { /* the shadow catcher's samples (catcher_blocked), below */
       path_st *P = &ps[j];
       path_init(P, &cs[j]);
-      v3 p = v3_add(P->org, v3_scale(P->dir, h->t)), up = v3_make(0, 1, 0);
-      mode[j] = 3, n_slots = 2 * RT_NEE_ALL;
-      for (int li = 0; li < nl; li++)
-        for (int k = 0; k < catcher_reps(&r->lights[li]); k++) {
-          float u[2];
-          rt_sampler_2d(&P->s, u);
-          v3 wi;
-          int q = 2 * li + k;
-          if (!catcher_dir(J, li, u, p, &wi, &ch_w[q][j])) continue;
-          uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k));
-          v3 org = offset_origin(p, up, wi);
-          lane_set(&sh[q], j, org, wi, INFINITY, seed);
-          if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(org, wi, 0, INFINITY, seed, RT_RAY_SHADOW);
-          sh_valid[q][j] = -1, n_sh[q]++;
-          st->shadow_rays++;
-        }
+      v3 p = v3_add(P->org, v3_scale(P->dir, h->t));
+      cpx[j] = p.x, cpy[j] = p.y, cpz[j] = p.z;
+      mode[j] = 3, n_slots = 2 * RT_NEE_ALL, n_catch++, j_catch = j;
       continue;
     }
     if (!lockstep || j >= n || h->what != 1) continue;
@@ -930,13 +919,76 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     nx[j] = n_.x, ny[j] = n_.y, nz[j] = n_.z;
     mode[j] = 2, n_surf++, j_surf = j;
   }
+  if (n_catch) {
+    /* the catcher's samples, catcher_blocked's: every light in order, environments twice; every
+     * catcher path is at the same dimension, so each is drawn for all lanes at once, and the
+     * directions toward an environment's casters or a sun's cone are made in one loop each (the
+     * rare point inside the casters' sphere, and a sun whose cone misses them, go by catcher_dir) */
+    const rt_sampler *S = &ps[j_catch].s;
+    uint32_t d0 = S->dim, m = 0;
+    const v3 up = v3_make(0, 1, 0);
+    for (int li = 0; li < nl; li++) {
+      const rt_light *l = &r->lights[li];
+      for (int k = 0; k < catcher_reps(l); k++, m++) {
+        int q = 2 * li + k;
+        float cu0[RT_PACKET], cu1[RT_PACKET], cwx[RT_PACKET], cwy[RT_PACKET], cwz[RT_PACKET], cw[RT_PACKET];
+        rt_sampler_2d_at(S->cache, S->pixel_seed, d0 + m, RT_PACKET, rev, cu0, cu1);
+        if (l->kind == SCN_LIGHT_ENV) {
+          for (int j = 0; j < RT_PACKET; j++) {
+            const float u[2] = {cu0[j], cu1[j]};
+            v3 w;
+            catcher_env_cone(J, v3_make(cpx[j], cpy[j], cpz[j]), u, &w, &cw[j]);
+            cwx[j] = w.x, cwy[j] = w.y, cwz[j] = w.z;
+          }
+        } else if (l->kind == SCN_LIGHT_SUN) {
+          v3 ax = l->dir_frame, t = l->frame_t, b = l->frame_b;
+          float cm = l->cos_max;
+          for (int j = 0; j < RT_PACKET; j++) {
+            const float u[2] = {cu0[j], cu1[j]};
+            v3 w = rt_dir_cone_basis(ax, t, b, cm, u);
+            cwx[j] = w.x, cwy[j] = w.y, cwz[j] = w.z;
+          }
+        }
+        for (int j = 0; j < n; j++) {
+          if (mode[j] != 3) continue;
+          uint32_t si = s0 + (uint32_t)j;
+          v3 p = v3_make(cpx[j], cpy[j], cpz[j]), wi = v3_make(cwx[j], cwy[j], cwz[j]);
+          const float u[2] = {cu0[j], cu1[j]};
+          bool ok;
+          if (l->kind == SCN_LIGHT_ENV && !catcher_inside(J, p)) {
+            ch_w[q][j] = cw[j];
+            ok = catcher_ok(wi, cw[j]);
+          } else if (l->kind == SCN_LIGHT_SUN) {
+            ok = !sun_misses_casters(J, l, p); /* catcher_dir's */
+            if (ok) {
+              ch_w[q][j] = catcher_sun_w(l, wi);
+              ok = catcher_ok(wi, ch_w[q][j]);
+            }
+          } else {
+            ok = catcher_dir(J, li, u, p, &wi, &ch_w[q][j]);
+          }
+          if (!ok) continue;
+          uint32_t seed = rt_hash_combine(ps[j].s.pixel_seed ^ si, 0x5bd1e995u + (uint32_t)(li * 4 + k));
+          v3 org = offset_origin(p, up, wi);
+          lane_set(&sh[q], j, org, wi, INFINITY, seed);
+          if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(org, wi, 0, INFINITY, seed, RT_RAY_SHADOW);
+          sh_valid[q][j] = -1, n_sh[q]++;
+          st->shadow_rays++;
+        }
+      }
+    }
+    for (int j = 0; j < n; j++)
+      if (mode[j] == 3) {
+        assert(ps[j].s.dim == d0);
+        ps[j].s.dim = d0 + m;
+      }
+  }
   if (n_surf) {
     /* the sample points of every light (path_run's "every" case), then the BSDF's, in path_run's
      * order: every surface path is at the same dimension of this pixel (past its film point), so
      * each dimension is drawn for all lanes at once */
     const rt_sampler *S = &ps[j_surf].s;
-    uint32_t rev[RT_PACKET], d0 = S->dim;
-    for (int j = 0; j < RT_PACKET; j++) rev[j] = j < n ? cs[j].s.rev_index : 0;
+    uint32_t d0 = S->dim;
     for (int k = 0; k <= nl; k++)
       rt_sampler_2d_at(S->cache, S->pixel_seed, d0 + (uint32_t)k, RT_PACKET, rev, k < nl ? lu0[k] : bu0,
                        k < nl ? lu1[k] : bu1);
