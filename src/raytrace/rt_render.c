@@ -198,8 +198,9 @@ static inline __attribute__((always_inline)) bool light_finish(const rt_light *L
 
 /* Samples light `li` from point p with normal n (the side being lit): direction, radiance,
  * solid-angle pdf (without selection), distance. */
-static bool light_sample(const rt_renderer *r, int li, v3 p, v3 n, const float u[2], v3 *wi, v3 *Le,
-                         float *pdf, float *dist) {
+static inline __attribute__((always_inline)) bool light_sample(const rt_renderer *r, int li, v3 p, v3 n,
+                                                               const float u[2], v3 *wi, v3 *Le, float *pdf,
+                                                               float *dist) {
   const rt_light *L = &r->lights[li];
   if (light_lanes(L)) {
     *wi = light_dir(L, n, u);
@@ -1099,6 +1100,10 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   }
   for (int j = 0; j < n; j++) {
     uint32_t si = s0 + (uint32_t)j;
+    if (mode[j] == 0 && hits[j].what == 0 && !o->background_visible) { /* path_run's camera miss: nothing */
+      path_finish(st, v3_make(0, 0, 0), 0, accs[j]);
+      continue;
+    }
     if (mode[j] == 0) {
       path_sample(J, st, &cs[j], si, &hits[j], accs[j]);
       continue;

@@ -227,14 +227,7 @@ static float smith_g1(float nv, float a2) { return 2.0f * nv / (nv + sqrtf(a2 + 
 
 static float spec_prob(const rt_surface *s) { return s->pbr ? 0.25f + 0.6f * s->metal : 0.0f; }
 
-v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf) {
-  float ni = v3_dot(n, wi), no = v3_dot(n, wo);
-  *pdf = 0;
-  if (ni <= 0 || no <= 0) return v3_make(0, 0, 0);
-  if (!s->pbr) {
-    *pdf = ni * RT_INV_PI;
-    return v3_scale(s->albedo, ni * RT_INV_PI);
-  }
+v3 rt_bsdf_eval_pbr(const rt_surface *s, v3 n, v3 wo, v3 wi, float ni, float no, float *pdf) {
   float ps = spec_prob(s);
   v3 h = v3_norm(v3_add(wi, wo));
   float nh = rt_maxf(v3_dot(n, h), 0), oh = rt_maxf(v3_dot(wo, h), 1e-6f);

@@ -38,7 +38,17 @@ v3 rt_glint_light(v3 base, v3 add);
 
 void rt_surface_eval(const rt_slot *s, const rt_quad *q, float bu, float bv, rt_surface *out);
 /* f·cos and the sampling pdf (solid angle) for the pair. n faces wo. */
-v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf);
+v3 rt_bsdf_eval_pbr(const rt_surface *s, v3 n, v3 wo, v3 wi, float ni, float no, float *pdf); /* its PBR part */
+static inline v3 rt_bsdf_eval(const rt_surface *s, v3 n, v3 wo, v3 wi, float *pdf) {
+  float ni = v3_dot(n, wi), no = v3_dot(n, wo);
+  *pdf = 0;
+  if (ni <= 0 || no <= 0) return v3_make(0, 0, 0);
+  if (!s->pbr) { /* Lambert, inline: the common case on every path vertex */
+    *pdf = ni * RT_INV_PI;
+    return v3_scale(s->albedo, ni * RT_INV_PI);
+  }
+  return rt_bsdf_eval_pbr(s, n, wo, wi, ni, no, pdf);
+}
 /* Samples a direction: u[0] picks the lobe (PBR: specular with probability 0.25 + 0.6·metal)
  * and, rescaled, drives it together with u[1]. */
 bool rt_bsdf_sample(const rt_surface *s, v3 n, v3 wo, const float u[2], v3 *wi, v3 *weight, float *pdf);

@@ -22,7 +22,7 @@
 #define rt_renderer_record_rays rt_renderer_record_rays_v3
 #define rt_renderer_render rt_renderer_render_v3
 /* rt_shade.c */
-#define rt_bsdf_eval rt_bsdf_eval_v3
+#define rt_bsdf_eval_pbr rt_bsdf_eval_pbr_v3
 #define rt_bsdf_sample rt_bsdf_sample_v3
 #define rt_glint_actor rt_glint_actor_v3
 #define rt_glint_eval rt_glint_eval_v3
