@@ -843,6 +843,77 @@ static void lane_set(struct RTCRay16 *ry, int j, v3 o, v3 d, float tfar, uint32_
   ry->tnear[j] = 0, ry->tfar[j] = tfar, ry->time[j] = 0, ry->mask[j] = 0xFFFFFFFFu, ry->id[j] = seed, ry->flags[j] = 0;
 }
 
+/* The lanes' directions of a packet vertex: toward each cosine-sampled sky and sun (light_dir's two
+ * cases, each its own loop) and the Lambert bounce, from the sample points lu (per light) and bu
+ * and the normals n of all RT_PACKET lanes (idle lanes hold harmless values). */
+static inline __attribute__((always_inline)) void lane_dirs(const rt_renderer *r, int nl,
+                                                            float lu0[][RT_PACKET], float lu1[][RT_PACKET],
+                                                            const float *bu0, const float *bu1, const float *nx,
+                                                            const float *ny, const float *nz, float wx[][RT_PACKET],
+                                                            float wy[][RT_PACKET], float wz[][RT_PACKET], float *bx,
+                                                            float *by, float *bz) {
+  for (int li = 0; li < nl; li++) {
+    const rt_light *L = &r->lights[li];
+    if (!light_lanes(L)) continue;
+    if (L->kind == SCN_LIGHT_SUN) {
+      v3 ax = L->dir_frame, t = L->frame_t, b = L->frame_b;
+      float cm = L->cos_max;
+      for (int j = 0; j < RT_PACKET; j++) {
+        const float u[2] = {lu0[li][j], lu1[li][j]};
+        v3 w = rt_dir_cone_basis(ax, t, b, cm, u);
+        wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
+      }
+    } else {
+      for (int j = 0; j < RT_PACKET; j++) {
+        const float u[2] = {lu0[li][j], lu1[li][j]};
+        v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
+        wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
+      }
+    }
+  }
+  for (int j = 0; j < RT_PACKET; j++) {
+    const float u[2] = {bu0[j], bu1[j]};
+    v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
+    bx[j] = w.x, by[j] = w.y, bz[j] = w.z;
+  }
+}
+
+/* Lane j's sample of light li: light_finish on its direction from lane_dirs, or light_sample. */
+static inline __attribute__((always_inline)) bool lane_light(const rt_renderer *r, int li, float lu0[][RT_PACKET],
+                                                             float lu1[][RT_PACKET], float wx[][RT_PACKET],
+                                                             float wy[][RT_PACKET], float wz[][RT_PACKET], int j, v3 p,
+                                                             v3 n, v3 *wi, v3 *Le, float *pl, float *dist) {
+  const rt_light *L = &r->lights[li];
+  if (light_lanes(L)) {
+    *wi = v3_make(wx[li][j], wy[li][j], wz[li][j]);
+    return light_finish(L, n, *wi, Le, pl, dist);
+  }
+  const float lu[2] = {lu0[li][j], lu1[li][j]};
+  return light_sample(r, li, p, n, lu, wi, Le, pl, dist);
+}
+
+/* Lane j's BSDF step at depth d (vertex_bounce's, the Lambert direction from lane_dirs), then
+ * Russian roulette: P's throughput, next ray and pdf; false when the path ends. */
+static inline __attribute__((always_inline)) bool lane_bounce(const rt_options *o, const rt_surface *sf, int j, v3 p,
+                                                              v3 n, v3 wo, const float *bu0, const float *bu1,
+                                                              const float *bx, const float *by, const float *bz,
+                                                              path_st *P, uint32_t si, int d) {
+  v3 wi, wgt;
+  bool ok;
+  if (!sf->pbr) {
+    wi = v3_make(bx[j], by[j], bz[j]);
+    ok = rt_lambert_finish(sf, n, wo, wi, &wgt, &P->prev_pdf);
+  } else {
+    const float bu[2] = {bu0[j], bu1[j]};
+    ok = rt_bsdf_sample(sf, n, wo, bu, &wi, &wgt, &P->prev_pdf);
+  }
+  if (!ok) return false;
+  P->beta = v3_mul(P->beta, wgt);
+  P->org = offset_origin(p, n, wi);
+  P->dir = wi;
+  return roulette(o, &P->s, si, d, &P->beta);
+}
+
 /* The paths of one camera packet (n ≤ RT_PACKET samples of one pixel), their first vertex in
  * lockstep: every path whose camera ray met an opaque lit entity surface (most of them) does
  * that vertex's next-event estimation and BSDF sampling exactly as path_run would, and every one
@@ -870,7 +941,8 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   const rt_options *o = &r->o;
   int nl = r->n_lights;
   path_st ps[RT_PACKET];
-  int mode[RT_PACKET]; /* 0 path_run from the camera hit, 1 go on from the bounce hit, 2 done, 3 catcher */
+  int mode[RT_PACKET]; /* 0 path_run from the camera hit, 1 go on from the bounce hit, 2 done, 3 catcher,
+                       * 4 second vertex in lanes, 5 go on from its bounce hit (hits2) */
   _Alignas(64) int sh_valid[2 * RT_NEE_ALL][RT_PACKET], b_valid[RT_PACKET];
   v3 sh_c[RT_NEE_ALL][RT_PACKET];
   float ch_w[2 * RT_NEE_ALL][RT_PACKET];
@@ -1003,30 +1075,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       }
     /* the directions toward the sky and suns, and the Lambert bounce directions, for all lanes in
      * one loop each (the compiler vectorizes them; idle lanes compute a harmless direction) */
-    for (int li = 0; li < nl; li++) { /* light_dir's two cases, each its own loop */
-      const rt_light *L = &r->lights[li];
-      if (!light_lanes(L)) continue;
-      if (L->kind == SCN_LIGHT_SUN) {
-        v3 ax = L->dir_frame, t = L->frame_t, b = L->frame_b;
-        float cm = L->cos_max;
-        for (int j = 0; j < RT_PACKET; j++) {
-          const float u[2] = {lu0[li][j], lu1[li][j]};
-          v3 w = rt_dir_cone_basis(ax, t, b, cm, u);
-          wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
-        }
-      } else {
-        for (int j = 0; j < RT_PACKET; j++) {
-          const float u[2] = {lu0[li][j], lu1[li][j]};
-          v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
-          wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
-        }
-      }
-    }
-    for (int j = 0; j < RT_PACKET; j++) {
-      const float u[2] = {bu0[j], bu1[j]};
-      v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
-      bx[j] = w.x, by[j] = w.y, bz[j] = w.z;
-    }
+    lane_dirs(r, nl, lu0, lu1, bu0, bu1, nx, ny, nz, wx, wy, wz, bx, by, bz);
   }
   for (int j = 0; j < n && n_surf; j++) {
     if (mode[j] != 2) continue;
@@ -1036,20 +1085,11 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     v3 p = vp[j], n_ = v3_make(nx[j], ny[j], nz[j]), wo = vwo[j];
     /* next-event estimation toward every light (depth 0: no clamp) */
     for (int li = 0; li < nl; li++) {
-      const rt_light *L = &r->lights[li];
-      const float lu[2] = {lu0[li][j], lu1[li][j]};
       v3 org, wi, Le;
       float pl, dist;
       uint32_t seed;
-      bool ok;
-      if (light_lanes(L)) {
-        wi = v3_make(wx[li][j], wy[li][j], wz[li][j]);
-        ok = light_finish(L, n_, wi, &Le, &pl, &dist);
-      } else {
-        ok = light_sample(r, li, p, n_, lu, &wi, &Le, &pl, &dist);
-      }
-      if (!ok || !nee_from(r, li, 1.0f, P->s.pixel_seed ^ si, 0, sf, p, n_, wo, P->beta, wi, Le, pl, &org, &seed,
-                           &sh_c[li][j]))
+      if (!lane_light(r, li, lu0, lu1, wx, wy, wz, j, p, n_, &wi, &Le, &pl, &dist) ||
+          !nee_from(r, li, 1.0f, P->s.pixel_seed ^ si, 0, sf, p, n_, wo, P->beta, wi, Le, pl, &org, &seed, &sh_c[li][j]))
         continue;
       lane_set(&sh[li], j, org, wi, dist, seed);
       if (__builtin_expect(r->ray_log != NULL, 0)) log_ray(org, wi, 0, dist, seed, RT_RAY_SHADOW);
@@ -1057,20 +1097,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       st->shadow_rays++;
     }
     /* the BSDF direction (vertex_bounce's), Russian roulette, the bounce ray */
-    v3 wi, wgt;
-    bool ok;
-    if (!sf->pbr) {
-      wi = v3_make(bx[j], by[j], bz[j]);
-      ok = rt_lambert_finish(sf, n_, wo, wi, &wgt, &P->prev_pdf);
-    } else {
-      const float bu[2] = {bu0[j], bu1[j]};
-      ok = rt_bsdf_sample(sf, n_, wo, bu, &wi, &wgt, &P->prev_pdf);
-    }
-    if (!ok) continue;
-    P->beta = v3_mul(P->beta, wgt);
-    P->org = offset_origin(p, n_, wi);
-    P->dir = wi;
-    if (!roulette(o, &P->s, si, 0, &P->beta)) continue;
+    if (!lane_bounce(o, sf, j, p, n_, wo, bu0, bu1, bx, by, bz, P, si, 0)) continue;
     P->prev_n = n_, P->prev_p = p;
     mode[j] = 1, P->depth = 1;
     uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 1u);
@@ -1098,7 +1125,78 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     ctx_init(&c, r, RT_RAY_BOUNCE, 0);
     rtcIntersect16(b_valid, r->top, &c.ctx, &bh);
   }
+  /* The first vertex's unoccluded lights, in path_run's order; the bounce hits. A bounce that met
+   * a plain lit entity surface (mode 4) has its second vertex done here too, in lanes as the first
+   * (the sample points per dimension, the directions per light in one loop each), but its shadow
+   * and bounce rays are traced one at a time (scattered rays: packets measured slower there), and
+   * the path goes on from its third ray in path_run. */
+  int n_v1 = 0, j_v1 = 0;
   for (int j = 0; j < n; j++) {
+    if (mode[j] != 1 && mode[j] != 2) continue;
+    path_st *P = &ps[j];
+    for (int li = 0; li < nl; li++)
+      if (sh_valid[li][j] && !(sh[li].tfar[j] < 0)) P->L = v3_add(P->L, sh_c[li][j]);
+    if (mode[j] == 2) continue;
+    hit_resolve(r, bh.hit.geomID[j], bh.hit.instID[0][j], bh.hit.primID[j], bh.ray.tfar[j], bh.hit.u[j], bh.hit.v[j],
+                &bhits[j]);
+    const rt_hit *h = &bhits[j];
+    if (h->what != 1 || o->max_depth < 2) continue;
+    rt_surface *sf = &sfs[j];
+    rt_surface_eval(h->slot, h->quad, h->u, h->v, sf);
+    if (sf->additive || sf->unlit || (v3_maxc(sf->albedo) <= 0 && !sf->pbr)) continue; /* path_run's */
+    /* path_run at depth 1: the emission (clamped), the normal toward the ray's origin */
+    vp[j] = v3_add(P->org, v3_scale(P->dir, h->t));
+    P->L = v3_add(P->L, clamp_c(v3_mul(P->beta, sf->emission), o->clamp));
+    vwo[j] = v3_scale(P->dir, -1.0f);
+    v3 n_ = sf->n;
+    if (v3_dot(n_, vwo[j]) < 0) n_ = v3_scale(n_, -1.0f);
+    nx[j] = n_.x, ny[j] = n_.y, nz[j] = n_.z;
+    mode[j] = 4, n_v1++, j_v1 = j;
+  }
+  rt_hit hits2[RT_PACKET];
+  if (n_v1) {
+    const rt_sampler *S = &ps[j_v1].s;
+    uint32_t d1 = S->dim;
+    for (int k = 0; k <= nl; k++)
+      rt_sampler_2d_at(S->cache, S->pixel_seed, d1 + (uint32_t)k, RT_PACKET, rev, k < nl ? lu0[k] : bu0,
+                       k < nl ? lu1[k] : bu1);
+    for (int li = 0; li < nl; li++)
+      for (int j = 0; j < RT_PACKET; j++)
+        if (lu0[li][j] > 0.99999994f) lu0[li][j] = 0.99999994f;
+    for (int j = 0; j < n; j++)
+      if (mode[j] == 4) {
+        assert(ps[j].s.dim == d1);
+        ps[j].s.dim = d1 + (uint32_t)nl + 1;
+      }
+    lane_dirs(r, nl, lu0, lu1, bu0, bu1, nx, ny, nz, wx, wy, wz, bx, by, bz);
+    for (int j = 0; j < n; j++) {
+      if (mode[j] != 4) continue;
+      uint32_t si = s0 + (uint32_t)j;
+      path_st *P = &ps[j];
+      const rt_surface *sf = &sfs[j];
+      v3 p = vp[j], n_ = v3_make(nx[j], ny[j], nz[j]), wo = vwo[j];
+      for (int li = 0; li < nl; li++) { /* next-event estimation, depth 1 (clamped) */
+        v3 org, wi, Le, contrib;
+        float pl, dist;
+        uint32_t seed;
+        if (!lane_light(r, li, lu0, lu1, wx, wy, wz, j, p, n_, &wi, &Le, &pl, &dist) ||
+            !nee_from(r, li, 1.0f, P->s.pixel_seed ^ si, 1, sf, p, n_, wo, P->beta, wi, Le, pl, &org, &seed, &contrib))
+          continue;
+        ctx_init(&c, r, RT_RAY_SHADOW, seed);
+        st->shadow_rays++;
+        if (!occluded(r, &c, org, wi, dist)) P->L = v3_add(P->L, contrib);
+      }
+      mode[j] = 2; /* done, unless it bounces */
+      if (!lane_bounce(o, sf, j, p, n_, wo, bu0, bu1, bx, by, bz, P, si, 1)) continue;
+      P->prev_n = n_, P->prev_p = p;
+      P->depth = 2;
+      ctx_init(&c, r, RT_RAY_BOUNCE, rt_hash_combine(P->s.pixel_seed ^ si, 2u));
+      trace(r, &c, P->org, P->dir, 0, &hits2[j]);
+      st->bounce_rays++;
+      mode[j] = 5; /* go on from hits2 */
+    }
+  }
+  for (int j = 0; j < n; j++) { /* the paths end in sample order */
     uint32_t si = s0 + (uint32_t)j;
     if (mode[j] == 0 && hits[j].what == 0 && !o->background_visible) { /* path_run's camera miss: nothing */
       path_finish(st, v3_make(0, 0, 0), 0, accs[j]);
@@ -1123,20 +1221,17 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       path_finish(st, P->L, P->cov, accs[j]);
       continue;
     }
-    for (int li = 0; li < nl; li++) /* the unoccluded lights, in path_run's order */
-      if (sh_valid[li][j] && !(sh[li].tfar[j] < 0)) P->L = v3_add(P->L, sh_c[li][j]);
     if (mode[j] == 2) {
       path_finish(st, P->L, P->cov, accs[j]);
       continue;
     }
-    hit_resolve(r, bh.hit.geomID[j], bh.hit.instID[0][j], bh.hit.primID[j], bh.ray.tfar[j], bh.hit.u[j], bh.hit.v[j],
-                &bhits[j]);
-    if (bhits[j].what == 0) { /* the bounce ray escaped (most do): path_run's miss past the camera ray */
+    const rt_hit *h = mode[j] == 5 ? &hits2[j] : &bhits[j];
+    if (h->what == 0) { /* the ray escaped (most do): path_run's miss past the camera ray */
       P->L = v3_add(P->L, clamp_c(v3_mul(P->beta, escaped(r, P->dir, P->prev_p, P->prev_n, P->prev_pdf)), o->clamp));
       path_finish(st, P->L, P->cov, accs[j]);
       continue;
     }
-    path_run(J, st, P, si, &bhits[j], accs[j]);
+    path_run(J, st, P, si, h, accs[j]);
   }
 }
 
