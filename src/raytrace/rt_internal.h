@@ -312,7 +312,25 @@ void rt_lights_destroy(rt_renderer *r);
 /* Sets the frame's rotation: the map turned by its own rot_deg plus the camera's light
  * rotation (turntables); the functions below use it. */
 void rt_env_set_rotation(rt_env *e, float light_rot_deg);
-v3 rt_env_eval(const rt_env *e, v3 dir);
+v3 rt_env_eval_cell(const rt_env *e, v3 dir); /* rt_env_eval of a map that is neither uniform nor rows_only */
+/* The row of a direction with cosθ = cy: the number of inner row boundaries k (1 … h − 1) with
+ * cy ≤ row_cos[k] (θ ≥ πk/h), found from the guide's count at the top of cy's bin. NaN: row 0. */
+static inline int rt_env_row(const rt_env *e, float cy) {
+  float f = (cy + 1.0f) * (0.5f * RT_ROW_GUIDE);
+  int b = f >= 0 ? (f < (float)RT_ROW_GUIDE ? (int)f : RT_ROW_GUIDE - 1) : 0;
+  int r = e->row_guide[b];
+  while (r + 1 < e->h && cy <= e->row_cos[r + 1]) r++;
+  return r;
+}
+
+/* The radiance along dir; inline for uniform maps and maps constant along rows (the studio sky:
+ * the row alone, from d.y, which the rotation keeps; no trigonometry). */
+static inline v3 rt_env_eval(const rt_env *e, v3 dir) {
+  if (e->uniform) return e->value;
+  if (!e->rows_only) return rt_env_eval_cell(e, dir);
+  const float *c = &e->rgb[(size_t)rt_env_row(e, dir.y) * e->w * 3];
+  return v3_make(c[0], c[1], c[2]);
+}
 float rt_env_pdf(const rt_env *e, v3 dir);
 /* rt_env_eval and (pdf != NULL) rt_env_pdf of the same direction, its lat-long position found once. */
 v3 rt_env_eval_pdf(const rt_env *e, v3 dir, float *pdf);

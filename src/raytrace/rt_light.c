@@ -165,16 +165,6 @@ void rt_env_set_rotation(rt_env *e, float rot_deg) {
   e->rot_c = cosf(a), e->rot_s = sinf(a);
 }
 
-/* The row of a direction with cosθ = cy: the number of inner row boundaries k (1 … h − 1) with
- * cy ≤ row_cos[k] (θ ≥ πk/h), found from the guide's count at the top of cy's bin. NaN: row 0. */
-static int env_row(const rt_env *e, float cy) {
-  float f = (cy + 1.0f) * (0.5f * RT_ROW_GUIDE);
-  int b = f >= 0 ? (f < (float)RT_ROW_GUIDE ? (int)f : RT_ROW_GUIDE - 1) : 0;
-  int r = e->row_guide[b];
-  while (r + 1 < e->h && cy <= e->row_cos[r + 1]) r++;
-  return r;
-}
-
 static void env_cell(const rt_env *e, v3 dir, int *x, int *y) {
   float u, v;
   env_dir_uv(e, dir, &u, &v);
@@ -183,13 +173,9 @@ static void env_cell(const rt_env *e, v3 dir, int *x, int *y) {
   *y = fy >= 0 ? (fy < (float)e->h ? (int)fy : e->h - 1) : 0;
 }
 
-v3 rt_env_eval(const rt_env *e, v3 dir) {
-  if (e->uniform) return e->value;
+v3 rt_env_eval_cell(const rt_env *e, v3 dir) {
   int x, y;
-  if (e->rows_only) /* the row alone, from d.y (the rotation keeps it): no trigonometry. The pdf
-                     * lookups below still find the cell: the table's pdf differs along a row by rounding */
-    x = 0, y = env_row(e, dir.y);
-  else env_cell(e, dir, &x, &y);
+  env_cell(e, dir, &x, &y);
   const float *c = &e->rgb[((size_t)y * e->w + x) * 3];
   return v3_make(c[0], c[1], c[2]);
 }

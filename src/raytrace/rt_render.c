@@ -236,7 +236,7 @@ static v3 escaped(const rt_renderer *r, v3 d, v3 p, v3 n, float bsdf_pdf) {
     float sel = bsdf_pdf > 0 ? sel_prob(r->n_lights, i, w_sel, sum) : 1.0f; /* read only with MIS */
     if (l->kind == SCN_LIGHT_ENV) {
       float pe;
-      v3 e = rt_env_eval_pdf(&l->env, d, bsdf_pdf > 0 && !l->env.cosine ? &pe : NULL);
+      v3 e = bsdf_pdf > 0 && !l->env.cosine ? rt_env_eval_pdf(&l->env, d, &pe) : rt_env_eval(&l->env, d);
       if (bsdf_pdf > 0 && l->env.cosine) pe = env_pdf_at(&l->env, n, d);
       float w = bsdf_pdf > 0 ? mis(bsdf_pdf, sel * pe) : 1.0f;
       L = v3_add(L, v3_scale(e, w));

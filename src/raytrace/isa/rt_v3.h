@@ -34,7 +34,7 @@
 #define rt_surface_eval rt_surface_eval_v3
 #define rt_texel rt_texel_v3
 /* rt_light.c */
-#define rt_env_eval rt_env_eval_v3
+#define rt_env_eval_cell rt_env_eval_cell_v3
 #define rt_env_eval_pdf rt_env_eval_pdf_v3
 #define rt_env_pdf rt_env_pdf_v3
 #define rt_env_sample rt_env_sample_v3
