@@ -27,8 +27,9 @@ static inline int texel_floor(float f) {
   return 0;
 }
 
-void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
-              float out[4]) {
+/* rt_texel's body, inlined into the surface and alpha lookups of every hit */
+static inline __attribute__((always_inline)) void texel(const scn_texture *t, float u, float v, const int32_t *tmin,
+                                                        const int32_t *tmax, bool clamp_rect, float out[4]) {
   if (!t || !t->image.rgba || t->image.width <= 0 || t->image.height <= 0) {
     /* a slot without pixels (the render controller named a texture the entity lacks): the
      * same magenta/black checker scene uses for missing files, 16 cells across the UV square */
@@ -51,13 +52,18 @@ void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const
   memcpy(out, &t->image.rgba[((size_t)y * w + x) * 4], sizeof(float) * 4);
 }
 
+void rt_texel(const scn_texture *t, float u, float v, const int32_t *tmin, const int32_t *tmax, bool clamp_rect,
+              float out[4]) {
+  texel(t, u, v, tmin, tmax, clamp_rect, out);
+}
+
 static const scn_texture *slot_tex(const anim_layer *L, int i) { return i < L->n_textures ? L->textures[i] : NULL; }
 
 float rt_quad_alpha(const rt_slot *s, const rt_quad *q, float bu, float bv) {
   const anim_layer *L = &s->frame->layers[q->layer];
   float uv[2], t[4];
   rt_quad_uv(q, bu, bv, uv);
-  rt_texel(slot_tex(L, 0), uv[0], uv[1], q->tex_min, q->tex_max, true, t);
+  texel(slot_tex(L, 0), uv[0], uv[1], q->tex_min, q->tex_max, true, t);
   return t[3];
 }
 
@@ -70,7 +76,7 @@ void rt_surface_eval(const rt_slot *s, const rt_quad *q, float bu, float bv, rt_
   float uv[2], t[4];
   rt_quad_uv(q, bu, bv, uv);
   const scn_texture *t0 = slot_tex(L, 0);
-  rt_texel(t0, uv[0], uv[1], q->tex_min, q->tex_max, true, t);
+  texel(t0, uv[0], uv[1], q->tex_min, q->tex_max, true, t);
   v3 rgb = v3_make(t[0], t[1], t[2]);
   float a = t[3];
   v3 tint = v3_make(L->color[0], L->color[1], L->color[2]);
