@@ -4,7 +4,7 @@
 
 #include "rt_internal.h"
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#if defined(MR_RT_HAVE_V3) && defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <cpuid.h>
 
 /* Every feature of the x86-64-v3 level (AVX2, BMI1/2, F16C, FMA, LZCNT, MOVBE, with v2's
@@ -24,7 +24,7 @@ static bool cpu_has_v3(void) {
   if (!__get_cpuid(0x80000001u, &a, &b, &c, &d)) return false;
   return (c & (1u << 0 | 1u << 5)) == (1u << 0 | 1u << 5); /* LAHF-SAHF, LZCNT */
 }
-#else
+#elif defined(MR_RT_HAVE_V3)
 static bool cpu_has_v3(void) { return false; }
 #endif
 
