@@ -324,7 +324,8 @@ static inline int rt_env_row(const rt_env *e, float cy) {
 }
 
 /* The radiance along dir; inline for uniform maps and maps constant along rows (the studio sky:
- * the row alone, from d.y, which the rotation keeps; no trigonometry). */
+ * the row alone, from d.y, which the rotation keeps; no trigonometry). rt_env_eval_pdf still finds
+ * the cell: the table's pdf differs along a row by rounding. */
 static inline v3 rt_env_eval(const rt_env *e, v3 dir) {
   if (e->uniform) return e->value;
   if (!e->rows_only) return rt_env_eval_cell(e, dir);

@@ -1,4 +1,4 @@
-/* rt_isa — which copy of the render kernels a renderer runs (rt_isa.h). */
+/* rt_isa — which copy of the render kernels a renderer runs (declared in rt_internal.h). */
 #include <stdlib.h>
 #include <string.h>
 

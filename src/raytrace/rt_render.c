@@ -843,68 +843,92 @@ static void lane_set(struct RTCRay16 *ry, int j, v3 o, v3 d, float tfar, uint32_
   ry->tnear[j] = 0, ry->tfar[j] = tfar, ry->time[j] = 0, ry->mask[j] = 0xFFFFFFFFu, ry->id[j] = seed, ry->flags[j] = 0;
 }
 
-/* The lanes' directions of a packet vertex: toward each cosine-sampled sky and sun (light_dir's two
- * cases, each its own loop) and the Lambert bounce, from the sample points lu (per light) and bu
- * and the normals n of all RT_PACKET lanes (idle lanes hold harmless values). */
-static inline __attribute__((always_inline)) void lane_dirs(const rt_renderer *r, int nl,
-                                                            float lu0[][RT_PACKET], float lu1[][RT_PACKET],
-                                                            const float *bu0, const float *bu1, const float *nx,
-                                                            const float *ny, const float *nz, float wx[][RT_PACKET],
-                                                            float wy[][RT_PACKET], float wz[][RT_PACKET], float *bx,
-                                                            float *by, float *bz) {
-  for (int li = 0; li < nl; li++) {
+/* A packet vertex's lanes as structure of arrays (paths_packet): each lane's normal, its sample
+ * points (per light, and the BSDF's) and its directions (per light, and the Lambert bounce); rev:
+ * every lane's bit-reversed sample index. Idle lanes hold harmless values (normal +y). */
+typedef struct lanes {
+  float nx[RT_PACKET], ny[RT_PACKET], nz[RT_PACKET];
+  float lu0[RT_NEE_ALL][RT_PACKET], lu1[RT_NEE_ALL][RT_PACKET], bu0[RT_PACKET], bu1[RT_PACKET];
+  float wx[RT_NEE_ALL][RT_PACKET], wy[RT_NEE_ALL][RT_PACKET], wz[RT_NEE_ALL][RT_PACKET];
+  float bx[RT_PACKET], by[RT_PACKET], bz[RT_PACKET];
+  uint32_t rev[RT_PACKET];
+} lanes;
+
+/* The lanes' directions toward each cosine-sampled sky and sun (light_dir's two cases, each its
+ * own loop) and the Lambert bounce directions, from their sample points and normals. */
+static inline __attribute__((always_inline)) void lane_dirs(const rt_renderer *r, lanes *V) {
+  for (int li = 0; li < r->n_lights; li++) {
     const rt_light *L = &r->lights[li];
     if (!light_lanes(L)) continue;
     if (L->kind == SCN_LIGHT_SUN) {
       v3 ax = L->dir_frame, t = L->frame_t, b = L->frame_b;
       float cm = L->cos_max;
       for (int j = 0; j < RT_PACKET; j++) {
-        const float u[2] = {lu0[li][j], lu1[li][j]};
+        const float u[2] = {V->lu0[li][j], V->lu1[li][j]};
         v3 w = rt_dir_cone_basis(ax, t, b, cm, u);
-        wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
+        V->wx[li][j] = w.x, V->wy[li][j] = w.y, V->wz[li][j] = w.z;
       }
     } else {
       for (int j = 0; j < RT_PACKET; j++) {
-        const float u[2] = {lu0[li][j], lu1[li][j]};
-        v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
-        wx[li][j] = w.x, wy[li][j] = w.y, wz[li][j] = w.z;
+        const float u[2] = {V->lu0[li][j], V->lu1[li][j]};
+        v3 w = rt_dir_cosine(v3_make(V->nx[j], V->ny[j], V->nz[j]), u);
+        V->wx[li][j] = w.x, V->wy[li][j] = w.y, V->wz[li][j] = w.z;
       }
     }
   }
   for (int j = 0; j < RT_PACKET; j++) {
-    const float u[2] = {bu0[j], bu1[j]};
-    v3 w = rt_dir_cosine(v3_make(nx[j], ny[j], nz[j]), u);
-    bx[j] = w.x, by[j] = w.y, bz[j] = w.z;
+    const float u[2] = {V->bu0[j], V->bu1[j]};
+    v3 w = rt_dir_cosine(v3_make(V->nx[j], V->ny[j], V->nz[j]), u);
+    V->bx[j] = w.x, V->by[j] = w.y, V->bz[j] = w.z;
   }
 }
 
+/* The sample points of the lanes with mode[j] == m (j_any one of them; all are at one dimension,
+ * as every surface path of a packet is at one depth): every light's, then the BSDF's, in
+ * path_run's order, each dimension drawn for all lanes at once; then their directions. */
+static inline __attribute__((always_inline)) void lane_points(const rt_renderer *r, path_st *ps, const int *mode,
+                                                              int m, int j_any, int n, lanes *V) {
+  int nl = r->n_lights;
+  const rt_sampler *S = &ps[j_any].s;
+  uint32_t d = S->dim;
+  for (int k = 0; k <= nl; k++)
+    rt_sampler_2d_at(S->cache, S->pixel_seed, d + (uint32_t)k, RT_PACKET, V->rev, k < nl ? V->lu0[k] : V->bu0,
+                     k < nl ? V->lu1[k] : V->bu1);
+  for (int li = 0; li < nl; li++)
+    for (int j = 0; j < RT_PACKET; j++)
+      if (V->lu0[li][j] > 0.99999994f) V->lu0[li][j] = 0.99999994f;
+  for (int j = 0; j < n; j++)
+    if (mode[j] == m) {
+      assert(ps[j].s.dim == d);
+      ps[j].s.dim = d + (uint32_t)nl + 1;
+    }
+  lane_dirs(r, V);
+}
+
 /* Lane j's sample of light li: light_finish on its direction from lane_dirs, or light_sample. */
-static inline __attribute__((always_inline)) bool lane_light(const rt_renderer *r, int li, float lu0[][RT_PACKET],
-                                                             float lu1[][RT_PACKET], float wx[][RT_PACKET],
-                                                             float wy[][RT_PACKET], float wz[][RT_PACKET], int j, v3 p,
+static inline __attribute__((always_inline)) bool lane_light(const rt_renderer *r, int li, const lanes *V, int j, v3 p,
                                                              v3 n, v3 *wi, v3 *Le, float *pl, float *dist) {
   const rt_light *L = &r->lights[li];
   if (light_lanes(L)) {
-    *wi = v3_make(wx[li][j], wy[li][j], wz[li][j]);
+    *wi = v3_make(V->wx[li][j], V->wy[li][j], V->wz[li][j]);
     return light_finish(L, n, *wi, Le, pl, dist);
   }
-  const float lu[2] = {lu0[li][j], lu1[li][j]};
+  const float lu[2] = {V->lu0[li][j], V->lu1[li][j]};
   return light_sample(r, li, p, n, lu, wi, Le, pl, dist);
 }
 
 /* Lane j's BSDF step at depth d (vertex_bounce's, the Lambert direction from lane_dirs), then
  * Russian roulette: P's throughput, next ray and pdf; false when the path ends. */
 static inline __attribute__((always_inline)) bool lane_bounce(const rt_options *o, const rt_surface *sf, int j, v3 p,
-                                                              v3 n, v3 wo, const float *bu0, const float *bu1,
-                                                              const float *bx, const float *by, const float *bz,
-                                                              path_st *P, uint32_t si, int d) {
+                                                              v3 n, v3 wo, const lanes *V, path_st *P, uint32_t si,
+                                                              int d) {
   v3 wi, wgt;
   bool ok;
   if (!sf->pbr) {
-    wi = v3_make(bx[j], by[j], bz[j]);
+    wi = v3_make(V->bx[j], V->by[j], V->bz[j]);
     ok = rt_lambert_finish(sf, n, wo, wi, &wgt, &P->prev_pdf);
   } else {
-    const float bu[2] = {bu0[j], bu1[j]};
+    const float bu[2] = {V->bu0[j], V->bu1[j]};
     ok = rt_bsdf_sample(sf, n, wo, bu, &wi, &wgt, &P->prev_pdf);
   }
   if (!ok) return false;
@@ -920,9 +944,10 @@ static inline __attribute__((always_inline)) bool lane_bounce(const rt_options *
  * that met the shadow catcher its catcher samples as catcher_blocked would; but the shadow rays
  * go to Embree as one packet per light (per light and repetition for the catcher) and the bounce
  * rays as one packet — rays from one pixel's footprint, toward one sun or the casters, traverse
- * the BVH together. Deeper vertices go on in path_run one ray at a time: there the paths of a
- * pixel have scattered, and sparse, incoherent packets cost Embree more than single rays
- * (measured: all vertices in lockstep was 4 % slower). The rest (misses, the ground without a
+ * the BVH together. Deeper vertices trace their rays one at a time: there the paths of a pixel
+ * have scattered, and sparse, incoherent packets cost Embree more than single rays (measured:
+ * all vertices in lockstep was 4 % slower); the second vertex, where the bounce met a plain lit
+ * surface, is still shaded in lanes here, the rest goes on in path_run. The rest (misses, the ground without a
  * catcher, rect lights, additive or unlit layers, more than RT_NEE_ALL lights) run path_run from
  * the camera hit. At surfaces the work goes in phases over the lanes: the hits' surfaces and every
  * sample point (in path_run's order per path), then the directions toward the cosine-sampled sky
@@ -941,8 +966,9 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   const rt_options *o = &r->o;
   int nl = r->n_lights;
   path_st ps[RT_PACKET];
-  int mode[RT_PACKET]; /* 0 path_run from the camera hit, 1 go on from the bounce hit, 2 done, 3 catcher,
-                       * 4 second vertex in lanes, 5 go on from its bounce hit (hits2) */
+  int mode[RT_PACKET]; /* 0 path_run from the camera hit, 1 go on from the bounce hit, 2 a surface vertex
+                       * in lanes (done unless it bounces), 3 catcher, 4 the second vertex in lanes,
+                       * 5 go on from its bounce hit (hits2) */
   _Alignas(64) int sh_valid[2 * RT_NEE_ALL][RT_PACKET], b_valid[RT_PACKET];
   v3 sh_c[RT_NEE_ALL][RT_PACKET];
   float ch_w[2 * RT_NEE_ALL][RT_PACKET];
@@ -954,19 +980,15 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   /* the surface lanes' vertex, structure of arrays for the loops over lanes */
   rt_surface sfs[RT_PACKET];
   v3 vp[RT_PACKET], vwo[RT_PACKET];
-  float nx[RT_PACKET], ny[RT_PACKET], nz[RT_PACKET], bu0[RT_PACKET], bu1[RT_PACKET];
-  float lu0[RT_NEE_ALL][RT_PACKET], lu1[RT_NEE_ALL][RT_PACKET];
-  float wx[RT_NEE_ALL][RT_PACKET], wy[RT_NEE_ALL][RT_PACKET], wz[RT_NEE_ALL][RT_PACKET];
-  float bx[RT_PACKET], by[RT_PACKET], bz[RT_PACKET];
+  lanes V;
   float cpx[RT_PACKET], cpy[RT_PACKET], cpz[RT_PACKET]; /* the catcher lanes' ground points */
   int n_catch = 0, j_catch = 0;
-  uint32_t rev[RT_PACKET]; /* every lane's bit-reversed sample index, for rt_sampler_2d_at */
-  for (int j = 0; j < RT_PACKET; j++) rev[j] = j < n ? cs[j].s.rev_index : 0;
+  for (int j = 0; j < RT_PACKET; j++) V.rev[j] = j < n ? cs[j].s.rev_index : 0;
   for (int j = 0; j < RT_PACKET; j++) {
     mode[j] = 0, b_valid[j] = 0;
-    nx[j] = 0, ny[j] = 1, nz[j] = 0, bu0[j] = bu1[j] = 0;
+    V.nx[j] = 0, V.ny[j] = 1, V.nz[j] = 0, V.bu0[j] = V.bu1[j] = 0;
     cpx[j] = J->catch_c.x, cpy[j] = J->catch_c.y - 2.0f * J->catch_r - 1.0f, cpz[j] = J->catch_c.z; /* idle: outside */
-    for (int li = 0; li < RT_NEE_ALL; li++) lu0[li][j] = lu1[li][j] = 0;
+    for (int li = 0; li < RT_NEE_ALL; li++) V.lu0[li][j] = V.lu1[li][j] = 0;
     for (int q = 0; q < 2 * RT_NEE_ALL; q++) sh_valid[q][j] = 0;
     const rt_hit *h = &hits[j];
     if (j < n && h->what == 2 && catch_lockstep) { /* the shadow catcher's samples (catcher_blocked), below */
@@ -989,7 +1011,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     P->L = v3_add(P->L, v3_mul(P->beta, sf->emission));
     vwo[j] = v3_scale(P->dir, -1.0f);
     if (v3_dot(n_, vwo[j]) < 0) n_ = v3_scale(n_, -1.0f);
-    nx[j] = n_.x, ny[j] = n_.y, nz[j] = n_.z;
+    V.nx[j] = n_.x, V.ny[j] = n_.y, V.nz[j] = n_.z;
     mode[j] = 2, n_surf++, j_surf = j;
   }
   if (n_catch) {
@@ -1005,7 +1027,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       for (int k = 0; k < catcher_reps(l); k++, m++) {
         int q = 2 * li + k;
         float cu0[RT_PACKET], cu1[RT_PACKET], cwx[RT_PACKET], cwy[RT_PACKET], cwz[RT_PACKET], cw[RT_PACKET];
-        rt_sampler_2d_at(S->cache, S->pixel_seed, d0 + m, RT_PACKET, rev, cu0, cu1);
+        rt_sampler_2d_at(S->cache, S->pixel_seed, d0 + m, RT_PACKET, V.rev, cu0, cu1);
         if (l->kind == SCN_LIGHT_ENV) {
           for (int j = 0; j < RT_PACKET; j++) {
             const float u[2] = {cu0[j], cu1[j]};
@@ -1056,39 +1078,22 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
         ps[j].s.dim = d0 + m;
       }
   }
-  if (n_surf) {
-    /* the sample points of every light (path_run's "every" case), then the BSDF's, in path_run's
-     * order: every surface path is at the same dimension of this pixel (past its film point), so
-     * each dimension is drawn for all lanes at once */
-    const rt_sampler *S = &ps[j_surf].s;
-    uint32_t d0 = S->dim;
-    for (int k = 0; k <= nl; k++)
-      rt_sampler_2d_at(S->cache, S->pixel_seed, d0 + (uint32_t)k, RT_PACKET, rev, k < nl ? lu0[k] : bu0,
-                       k < nl ? lu1[k] : bu1);
-    for (int li = 0; li < nl; li++)
-      for (int j = 0; j < RT_PACKET; j++)
-        if (lu0[li][j] > 0.99999994f) lu0[li][j] = 0.99999994f;
-    for (int j = 0; j < n; j++)
-      if (mode[j] == 2) {
-        assert(ps[j].s.dim == d0);
-        ps[j].s.dim = d0 + (uint32_t)nl + 1;
-      }
-    /* the directions toward the sky and suns, and the Lambert bounce directions, for all lanes in
-     * one loop each (the compiler vectorizes them; idle lanes compute a harmless direction) */
-    lane_dirs(r, nl, lu0, lu1, bu0, bu1, nx, ny, nz, wx, wy, wz, bx, by, bz);
-  }
+  /* the sample points of every light (path_run's "every" case) and the BSDF's, each dimension for
+   * all lanes at once, then the directions toward the sky and suns and the Lambert bounce directions
+   * in one loop each (the compiler vectorizes them; idle lanes compute a harmless direction) */
+  if (n_surf) lane_points(r, ps, mode, 2, j_surf, n, &V);
   for (int j = 0; j < n && n_surf; j++) {
     if (mode[j] != 2) continue;
     uint32_t si = s0 + (uint32_t)j;
     path_st *P = &ps[j];
     const rt_surface *sf = &sfs[j];
-    v3 p = vp[j], n_ = v3_make(nx[j], ny[j], nz[j]), wo = vwo[j];
+    v3 p = vp[j], n_ = v3_make(V.nx[j], V.ny[j], V.nz[j]), wo = vwo[j];
     /* next-event estimation toward every light (depth 0: no clamp) */
     for (int li = 0; li < nl; li++) {
       v3 org, wi, Le;
       float pl, dist;
       uint32_t seed;
-      if (!lane_light(r, li, lu0, lu1, wx, wy, wz, j, p, n_, &wi, &Le, &pl, &dist) ||
+      if (!lane_light(r, li, &V, j, p, n_, &wi, &Le, &pl, &dist) ||
           !nee_from(r, li, 1.0f, P->s.pixel_seed ^ si, 0, sf, p, n_, wo, P->beta, wi, Le, pl, &org, &seed, &sh_c[li][j]))
         continue;
       lane_set(&sh[li], j, org, wi, dist, seed);
@@ -1097,7 +1102,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       st->shadow_rays++;
     }
     /* the BSDF direction (vertex_bounce's), Russian roulette, the bounce ray */
-    if (!lane_bounce(o, sf, j, p, n_, wo, bu0, bu1, bx, by, bz, P, si, 0)) continue;
+    if (!lane_bounce(o, sf, j, p, n_, wo, &V, P, si, 0)) continue;
     P->prev_n = n_, P->prev_p = p;
     mode[j] = 1, P->depth = 1;
     uint32_t seed = rt_hash_combine(P->s.pixel_seed ^ si, 1u);
@@ -1150,36 +1155,23 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     vwo[j] = v3_scale(P->dir, -1.0f);
     v3 n_ = sf->n;
     if (v3_dot(n_, vwo[j]) < 0) n_ = v3_scale(n_, -1.0f);
-    nx[j] = n_.x, ny[j] = n_.y, nz[j] = n_.z;
+    V.nx[j] = n_.x, V.ny[j] = n_.y, V.nz[j] = n_.z;
     mode[j] = 4, n_v1++, j_v1 = j;
   }
   rt_hit hits2[RT_PACKET];
   if (n_v1) {
-    const rt_sampler *S = &ps[j_v1].s;
-    uint32_t d1 = S->dim;
-    for (int k = 0; k <= nl; k++)
-      rt_sampler_2d_at(S->cache, S->pixel_seed, d1 + (uint32_t)k, RT_PACKET, rev, k < nl ? lu0[k] : bu0,
-                       k < nl ? lu1[k] : bu1);
-    for (int li = 0; li < nl; li++)
-      for (int j = 0; j < RT_PACKET; j++)
-        if (lu0[li][j] > 0.99999994f) lu0[li][j] = 0.99999994f;
-    for (int j = 0; j < n; j++)
-      if (mode[j] == 4) {
-        assert(ps[j].s.dim == d1);
-        ps[j].s.dim = d1 + (uint32_t)nl + 1;
-      }
-    lane_dirs(r, nl, lu0, lu1, bu0, bu1, nx, ny, nz, wx, wy, wz, bx, by, bz);
+    lane_points(r, ps, mode, 4, j_v1, n, &V);
     for (int j = 0; j < n; j++) {
       if (mode[j] != 4) continue;
       uint32_t si = s0 + (uint32_t)j;
       path_st *P = &ps[j];
       const rt_surface *sf = &sfs[j];
-      v3 p = vp[j], n_ = v3_make(nx[j], ny[j], nz[j]), wo = vwo[j];
+      v3 p = vp[j], n_ = v3_make(V.nx[j], V.ny[j], V.nz[j]), wo = vwo[j];
       for (int li = 0; li < nl; li++) { /* next-event estimation, depth 1 (clamped) */
         v3 org, wi, Le, contrib;
         float pl, dist;
         uint32_t seed;
-        if (!lane_light(r, li, lu0, lu1, wx, wy, wz, j, p, n_, &wi, &Le, &pl, &dist) ||
+        if (!lane_light(r, li, &V, j, p, n_, &wi, &Le, &pl, &dist) ||
             !nee_from(r, li, 1.0f, P->s.pixel_seed ^ si, 1, sf, p, n_, wo, P->beta, wi, Le, pl, &org, &seed, &contrib))
           continue;
         ctx_init(&c, r, RT_RAY_SHADOW, seed);
@@ -1187,7 +1179,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
         if (!occluded(r, &c, org, wi, dist)) P->L = v3_add(P->L, contrib);
       }
       mode[j] = 2; /* done, unless it bounces */
-      if (!lane_bounce(o, sf, j, p, n_, wo, bu0, bu1, bx, by, bz, P, si, 1)) continue;
+      if (!lane_bounce(o, sf, j, p, n_, wo, &V, P, si, 1)) continue;
       P->prev_n = n_, P->prev_p = p;
       P->depth = 2;
       ctx_init(&c, r, RT_RAY_BOUNCE, rt_hash_combine(P->s.pixel_seed ^ si, 2u));

@@ -81,7 +81,7 @@ static bool slot_init(rt_renderer *r, rt_slot *s, int index) {
     s->geom[k] = rtcNewGeometry(r->device, RTC_GEOMETRY_TYPE_QUAD);
     rtcSetGeometryBuildQuality(s->geom[k], s->scene ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM);
     rtcSetGeometryUserData(s->geom[k], s);
-    if (k == 1) { /* the filter of the renderer's kernels (rt_isa.h) */
+    if (k == 1) { /* the filter of the renderer's kernel copy (rt_isa.c) */
       RTCFilterFunctionN filter = rt_quad_filter;
 #ifdef MR_RT_HAVE_V3
       if (r->isa == RT_ISA_X86_64_V3) filter = rt_quad_filter_v3;

@@ -3,7 +3,7 @@
  * folder that includes this header first. It renames every external symbol those files define
  * (name → name_v3), so both copies link into one library and a v3 function only ever calls v3
  * functions; rt_renderer_render (baseline) hands a render to rt_renderer_render_v3 when the
- * renderer chose these kernels (rt_isa.h). Floating-point contraction is off in both copies
+ * renderer chose these kernels (rt_isa.c). Floating-point contraction is off in both copies
  * (-ffp-contract=off: no FMA is fused from a multiply and an add), so they compute the same
  * bytes; raytrace.test_lockstep compares them. A function added to those files with external
  * linkage must be added here too (else the link fails with a duplicate symbol). Not a public
