@@ -284,7 +284,7 @@ struct rt_renderer {
 
 /* rt_isa.c: the render kernels exist twice, for baseline x86-64 (or any other CPU) and, where
  * the compiler can make it (MR_RT_HAVE_V3), for x86-64-v3 (AVX2, FMA, BMI2: isa/rt_v3.h). Both
- * give the same bytes; v3 is 5–8 % faster. rt_isa_choose picks the best this CPU runs, or what
+ * give the same bytes; v3 is about 10 % faster (docs/rendering.md). rt_isa_choose picks the best this CPU runs, or what
  * MR_RT_ISA says (auto, baseline, x86-64-v3; a warning RT_W_ISA when it cannot be had). */
 enum { RT_ISA_BASELINE = 0, RT_ISA_X86_64_V3 = 1 };
 bool rt_isa_available(int isa);

@@ -192,7 +192,7 @@ static inline __attribute__((always_inline)) bool light_finish(const rt_light *L
     return true;
   }
   *pdf = rt_maxf(0.0f, v3_dot(n, wi)) * RT_INV_PI;
-  *Le = L->env.uniform ? L->env.value : rt_env_eval(&L->env, wi);
+  *Le = rt_env_eval(&L->env, wi);
   return *pdf > 0;
 }
 
@@ -436,10 +436,6 @@ static bool sun_misses_casters(const rt_job *J, const rt_light *l, v3 p) {
   return ca < thr - 1e-4f;
 }
 
-/* The catcher's sample of light li (point u) from ground point p: the direction wi and its weight
- * w (cos / pdf, a sun's radiance included; an environment's radiance is read only where the ray
- * turns out blocked: catcher_env_weight); false when the sample cannot be blocked (a sun whose
- * cone misses the casters) or lies below the horizon. */
 static inline bool catcher_inside(const rt_job *J, v3 p) { /* p inside the casters' bounding sphere */
   v3 dc = v3_sub(J->catch_c, p);
   return v3_dot(dc, dc) <= J->catch_r * J->catch_r;
@@ -462,6 +458,10 @@ static inline float catcher_sun_w(const rt_light *l, v3 wi) {
 }
 static inline bool catcher_ok(v3 wi, float w) { return wi.y > 0 && w > 0 && isfinite(w); } /* below the horizon: not in E_u */
 
+/* The catcher's sample of light li (point u) from ground point p: the direction wi and its weight
+ * w (cos / pdf, a sun's radiance included; an environment's radiance is read only where the ray
+ * turns out blocked: catcher_blocked_w); false when the sample cannot be blocked (a sun whose
+ * cone misses the casters) or lies below the horizon. */
 static bool catcher_dir(const rt_job *J, int li, const float u[2], v3 p, v3 *wi, float *w) {
   const rt_renderer *r = J->r;
   const rt_light *l = &r->lights[li];
@@ -525,8 +525,8 @@ static void camera_packet(const rt_job *J, rt_thread_stats *st, rt_pixel_dims *p
   const rt_renderer *r = J->r;
   _Alignas(64) int valid[RT_PACKET];
   struct RTCRayHit16 rh;
-  /* camera_sample of every lane: the film samples (dimension 0) and tent offsets in one loop each,
-   * the rays in one (rt_camera_rays: vectorized), straight into the packet */
+  /* every lane's sampler begun, its film sample (dimension 0) and tent offset, each in one loop, the
+   * rays in one (rt_camera_rays: vectorized), straight into the packet */
   float sx[RT_PACKET], sy[RT_PACKET], u0[RT_PACKET], u1[RT_PACKET];
   uint32_t rev[RT_PACKET];
   for (int j = 0; j < n; j++) {
@@ -905,6 +905,23 @@ static inline __attribute__((always_inline)) void lane_points(const rt_renderer 
   lane_dirs(r, V);
 }
 
+/* Lane j's vertex where path P, at depth d, met hit h (an entity surface), when it is one the lanes
+ * shade, an opaque lit surface (the rest is path_run's): its surface sf, point p and wo, its normal
+ * turned toward wo (into V), its emission added (clamped past the camera ray, as path_run). */
+static inline __attribute__((always_inline)) bool lane_surface(const rt_renderer *r, const rt_hit *h, int d,
+                                                               path_st *P, rt_surface *sf, v3 *p, v3 *wo, lanes *V,
+                                                               int j) {
+  rt_surface_eval(h->slot, h->quad, h->u, h->v, sf);
+  if (sf->additive || sf->unlit || (v3_maxc(sf->albedo) <= 0 && !sf->pbr)) return false;
+  *p = v3_add(P->org, v3_scale(P->dir, h->t));
+  P->L = v3_add(P->L, clamp_c(v3_mul(P->beta, sf->emission), d >= 1 ? r->o.clamp : 0));
+  *wo = v3_scale(P->dir, -1.0f);
+  v3 n = sf->n;
+  if (v3_dot(n, *wo) < 0) n = v3_scale(n, -1.0f);
+  V->nx[j] = n.x, V->ny[j] = n.y, V->nz[j] = n.z;
+  return true;
+}
+
 /* Lane j's sample of light li: light_finish on its direction from lane_dirs, or light_sample. */
 static inline __attribute__((always_inline)) bool lane_light(const rt_renderer *r, int li, const lanes *V, int j, v3 p,
                                                              v3 n, v3 *wi, v3 *Le, float *pl, float *dist) {
@@ -986,9 +1003,8 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
   for (int j = 0; j < RT_PACKET; j++) V.rev[j] = j < n ? cs[j].s.rev_index : 0;
   for (int j = 0; j < RT_PACKET; j++) {
     mode[j] = 0, b_valid[j] = 0;
-    V.nx[j] = 0, V.ny[j] = 1, V.nz[j] = 0, V.bu0[j] = V.bu1[j] = 0;
+    V.nx[j] = 0, V.ny[j] = 1, V.nz[j] = 0; /* idle lanes; lane_points draws every lane's sample points */
     cpx[j] = J->catch_c.x, cpy[j] = J->catch_c.y - 2.0f * J->catch_r - 1.0f, cpz[j] = J->catch_c.z; /* idle: outside */
-    for (int li = 0; li < RT_NEE_ALL; li++) V.lu0[li][j] = V.lu1[li][j] = 0;
     for (int q = 0; q < 2 * RT_NEE_ALL; q++) sh_valid[q][j] = 0;
     const rt_hit *h = &hits[j];
     if (j < n && h->what == 2 && catch_lockstep) { /* the shadow catcher's samples (catcher_blocked), below */
@@ -1000,18 +1016,10 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
       continue;
     }
     if (!lockstep || j >= n || h->what != 1) continue;
-    rt_surface *sf = &sfs[j];
-    rt_surface_eval(h->slot, h->quad, h->u, h->v, sf);
-    if (sf->additive || sf->unlit || (v3_maxc(sf->albedo) <= 0 && !sf->pbr)) continue;
     path_st *P = &ps[j];
     path_init(P, &cs[j]);
-    vp[j] = v3_add(P->org, v3_scale(P->dir, h->t));
-    v3 n_ = sf->n;
+    if (!lane_surface(r, h, 0, P, &sfs[j], &vp[j], &vwo[j], &V, j)) continue; /* path_run from the camera hit */
     P->cov = 1;
-    P->L = v3_add(P->L, v3_mul(P->beta, sf->emission));
-    vwo[j] = v3_scale(P->dir, -1.0f);
-    if (v3_dot(n_, vwo[j]) < 0) n_ = v3_scale(n_, -1.0f);
-    V.nx[j] = n_.x, V.ny[j] = n_.y, V.nz[j] = n_.z;
     mode[j] = 2, n_surf++, j_surf = j;
   }
   if (n_catch) {
@@ -1145,17 +1153,7 @@ static void paths_packet(rt_job *J, rt_thread_stats *st, cam_sample *cs, uint32_
     hit_resolve(r, bh.hit.geomID[j], bh.hit.instID[0][j], bh.hit.primID[j], bh.ray.tfar[j], bh.hit.u[j], bh.hit.v[j],
                 &bhits[j]);
     const rt_hit *h = &bhits[j];
-    if (h->what != 1 || o->max_depth < 2) continue;
-    rt_surface *sf = &sfs[j];
-    rt_surface_eval(h->slot, h->quad, h->u, h->v, sf);
-    if (sf->additive || sf->unlit || (v3_maxc(sf->albedo) <= 0 && !sf->pbr)) continue; /* path_run's */
-    /* path_run at depth 1: the emission (clamped), the normal toward the ray's origin */
-    vp[j] = v3_add(P->org, v3_scale(P->dir, h->t));
-    P->L = v3_add(P->L, clamp_c(v3_mul(P->beta, sf->emission), o->clamp));
-    vwo[j] = v3_scale(P->dir, -1.0f);
-    v3 n_ = sf->n;
-    if (v3_dot(n_, vwo[j]) < 0) n_ = v3_scale(n_, -1.0f);
-    V.nx[j] = n_.x, V.ny[j] = n_.y, V.nz[j] = n_.z;
+    if (h->what != 1 || o->max_depth < 2 || !lane_surface(r, h, 1, P, &sfs[j], &vp[j], &vwo[j], &V, j)) continue;
     mode[j] = 4, n_v1++, j_v1 = j;
   }
   rt_hit hits2[RT_PACKET];

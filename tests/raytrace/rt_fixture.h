@@ -19,6 +19,25 @@ static inline bool fx_render(fx_mob *m, const rt_options *o, const rt_camera *ca
   return ok;
 }
 
+/* The alpha-tested two-bone mob of the integrator tests (test_lockstep, test_replay): a 16×16
+ * coordinate texture with a hole every `hole_every` texels (filter functions run), a body and a
+ * head, and with `legs` two legs under the body (a shadow, occluders near faces); frame 1 posed. */
+static inline void fx_holed_mob(fx_mob *m, int hole_every, bool legs) {
+  fx_init(m, 16, 16);
+  fx_coord_texture(&m->tex[0], 16, 16, 0.5f);
+  for (int i = 0; i < 16 * 16; i += hole_every) m->tex[0].image.rgba[i * 4 + 3] = 0;
+  fx_bone(m, "body", 0, 6, 0);
+  fx_box(m, -4, 6, -6, 8, 6, 12, 0, 0, false);
+  fx_bone(m, "head", 0, 10, -6);
+  fx_box(m, -3, 9, -11, 6, 6, 5, 0, 0, false);
+  if (legs) {
+    fx_box(m, -3, 0, -4, 2, 6, 2, 0, 0, false);
+    fx_box(m, 1, 0, 3, 2, 6, 2, 0, 0, false);
+  }
+  fx_frame(m, 1);
+  m->mats[0].kind = ANIM_MAT_ALPHATEST;
+}
+
 /* The auto-framed perspective camera (30°) of frame `frame` around what the renderer posed (after
  * rt_renderer_begin_frame): margin, elevation and azimuth as in scn_camera. False without bounds. */
 static inline bool fx_auto_camera(const rt_renderer *r, int frame, float margin, float elevation_deg,

@@ -18,20 +18,6 @@
 #define W 48
 #define H 36
 
-static void build(fx_mob *m) {
-  fx_init(m, 16, 16);
-  fx_coord_texture(&m->tex[0], 16, 16, 0.5f);
-  for (int i = 0; i < 16 * 16; i += 11) m->tex[0].image.rgba[i * 4 + 3] = 0; /* holes: filter functions */
-  fx_bone(m, "body", 0, 6, 0);
-  fx_box(m, -4, 6, -6, 8, 6, 12, 0, 0, false);
-  fx_bone(m, "head", 0, 10, -6);
-  fx_box(m, -3, 9, -11, 6, 6, 5, 0, 0, false);
-  fx_box(m, -3, 0, -4, 2, 6, 2, 0, 0, false); /* legs: a shadow under the body, occluders near faces */
-  fx_box(m, 1, 0, 3, 2, 6, 2, 0, 0, false);
-  fx_frame(m, 1);
-  m->mats[0].kind = ANIM_MAT_ALPHATEST;
-}
-
 /* Renders the mob with o and the lights, lockstep on or off, with the kernels isa, into a fresh
  * array (W·H·4). */
 static float *render(fx_mob *m, const rt_options *o, const scn_light *lights, int nl, bool off, int isa) {
@@ -106,7 +92,7 @@ static float *same(const char *what, fx_mob *m, const rt_options *o, const scn_l
 int main(void) {
   have_v3 = rt_isa_available(RT_ISA_X86_64_V3);
   fx_mob *m = calloc(1, sizeof *m);
-  build(m);
+  fx_holed_mob(m, 11, true);
   rt_options o;
   rt_options_defaults(&o);
   o.width = W, o.height = H, o.spp = 16, o.threads = 2;

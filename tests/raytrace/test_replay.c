@@ -12,15 +12,7 @@ int main(void) {
   mr_diags d;
   mr_diags_init(&d);
   fx_mob *m = calloc(1, sizeof *m);
-  fx_init(m, 16, 16);
-  fx_coord_texture(&m->tex[0], 16, 16, 0.5f);
-  for (int i = 0; i < 16 * 16; i += 7) m->tex[0].image.rgba[i * 4 + 3] = 0; /* holes: filter functions */
-  fx_bone(m, "body", 0, 6, 0);
-  fx_box(m, -4, 6, -6, 8, 6, 12, 0, 0, false);
-  fx_bone(m, "head", 0, 10, -6);
-  fx_box(m, -3, 9, -11, 6, 6, 5, 0, 0, false);
-  fx_frame(m, 1);
-  m->mats[0].kind = ANIM_MAT_ALPHATEST;
+  fx_holed_mob(m, 7, false);
   rt_options o;
   rt_options_defaults(&o);
   o.width = 40, o.height = 30, o.spp = 4, o.threads = 2;
